@@ -3,7 +3,7 @@
 // a grid, a porosity field, a momentum-exchange coefficient and boundary conditions;
 // nothing of particles. Models come from a registry chosen by the scene (`fluid.model`).
 //
-// Conventions: cell (i, j, k) has flat index i + nx * (j + ny * k); y is up. Velocities
+// Conventions: the grid of core/grid.hpp; y is up. Velocities
 // are interstitial gas velocities at cell centres. Pressure is the modified pressure,
 // p - rho_g g.x (hydrostatic part removed), relative to the outlet; whoever applies the
 // pressure force to particles adds the hydrostatic buoyancy separately.
@@ -12,23 +12,13 @@
 #include <utility>
 #include <vector>
 
+#include "core/grid.hpp"
 #include "core/registry.hpp"
 #include "core/vec3.hpp"
 
 namespace cgc::fluid {
 
-/// An axis-aligned box split into nx x ny x nz equal cells.
-struct Grid {
-  int nx = 1, ny = 1, nz = 1;
-  Vec3 lo, hi;  ///< box corners [m]
-
-  std::size_t cells() const { return static_cast<std::size_t>(nx) * ny * nz; }
-  Vec3 spacing() const { return {(hi.x - lo.x) / nx, (hi.y - lo.y) / ny, (hi.z - lo.z) / nz}; }
-  std::size_t index(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (j + static_cast<std::size_t>(ny) * k);
-  }
-  double cell_volume() const { const Vec3 h = spacing(); return h.x * h.y * h.z; }
-};
+using cgc::Grid;
 
 struct Gas {
   double density = 1.2;       ///< [kg/m^3]
