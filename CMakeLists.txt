@@ -27,7 +27,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(cgc_warnings INTERFACE)
 target_compile_options(cgc_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor
                                               -Wold-style-cast -Wcast-align -Wunused
-                                              -Woverloaded-virtual -Wnull-dereference)
+                                              -Woverloaded-virtual)
 
 # Dependency rules (DESIGN.md), written as target links:
 #   cgc_core                     : no wire, socket or file-format types

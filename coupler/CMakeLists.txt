@@ -6,5 +6,5 @@ target_link_libraries(coupler_core PUBLIC cgc_core Eigen3::Eigen OpenMP::OpenMP_
                                    PRIVATE cgc_warnings)
 
 # The coupler process: scene, orchestration, output.
-add_executable(coupler main.cpp orchestrator.cpp)
+add_executable(coupler main.cpp orchestrator.cpp scene.cpp)
 target_link_libraries(coupler PRIVATE coupler_core cgc_plumbing cgc_warnings)

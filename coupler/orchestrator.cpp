@@ -1,1 +1,459 @@
-// in progress
+#include "orchestrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "plumbing/arrays.hpp"
+
+namespace cgc::coupler {
+
+namespace wire = cgcosim::wire;
+using plumbing::Envelope;
+using plumbing::Incoming;
+
+namespace {
+
+void set_vec(wire::Vec3* out, const Vec3& v) {
+  out->set_x(v.x);
+  out->set_y(v.y);
+  out->set_z(v.z);
+}
+
+double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint)
+    : scene_(std::move(scene)), out_dir_(std::move(out_dir)), endpoint_(std::move(endpoint)) {
+  time_ = time_base(scene_);
+  end_tick_ = time_.ticks(scene_.run.duration);
+  // Whole coupling steps only: round the end and the frame interval up to a step.
+  const Tick n = time_.ticks_per_coupling;
+  end_tick_ = ((end_tick_ + n - 1) / n) * n;
+  ticks_per_frame_ = std::max<Tick>(n, ((time_.ticks(scene_.output.frame_interval) + n - 1) / n) * n);
+  dem_.needed = true;
+  fluid_.needed = scene_.needs_fluid();
+  drag_ = coupling::drag_laws().make(scene_.coupling.drag_law, "coupling.drag_law");
+  gas_ = {scene_.gas.density, scene_.gas.viscosity};
+}
+
+Orchestrator::~Orchestrator() = default;
+
+Orchestrator::Peer& Orchestrator::peer(const std::string& name) {
+  if (name == "dem") return dem_;
+  if (name == "fluid") return fluid_;
+  throw ServiceFailure("a process calling itself '" + name + "' connected; only dem and fluid may");
+}
+
+std::string Orchestrator::describe(const Peer& p) const {
+  std::string s = p.name == "dem" ? "dem_service" : "fluid_service";
+  if (p.connected && !p.hello.program().empty())
+    s += " (" + p.hello.program() + ", pid " + std::to_string(p.hello.pid()) + " on " + p.hello.host() + ")";
+  return s;
+}
+
+void Orchestrator::send(Peer& p, Envelope& e) {
+  if (!socket_->send(p.name, e)) throw ServiceFailure(describe(p) + " is not connected");
+}
+
+Envelope Orchestrator::await(Peer& p, Envelope::BodyCase body, Tick tick) {
+  auto check = [&](const Envelope& e) {
+    if (e.body_case() != body || e.sim_tick() != tick)
+      throw ServiceFailure("unexpected " + plumbing::body_name(e) + " at tick " + std::to_string(e.sim_tick()) +
+                           " from " + describe(p) + "; expected " + (body == Envelope::kState ? "State" : "Fields") +
+                           " at tick " + std::to_string(tick));
+  };
+  if (auto& queue = pending_[p.name]; !queue.empty()) {
+    Envelope e = std::move(queue.front());
+    queue.pop_front();
+    check(e);
+    return e;
+  }
+  const auto t0 = Clock::now();
+  const auto deadline = plumbing::Millis(static_cast<long>(scene_.run.step_timeout * 1000.0));
+  for (;;) {
+    Incoming in = socket_->receive(deadline - std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0));
+    switch (in.kind) {
+      case Incoming::Kind::kTimeout:
+        throw ServiceFailure("no answer from " + describe(p) + " for " +
+                             std::to_string(scene_.run.step_timeout) + " s (run.step_timeout) at t = " +
+                             std::to_string(time_.seconds(tick)) + " s: it hangs or is far too slow");
+      case Incoming::Kind::kPeerLost:
+        throw ServiceFailure(describe(peer(in.peer)) + " vanished (" + in.detail + ") at t = " +
+                             std::to_string(time_.seconds(tick_)) + " s");
+      case Incoming::Kind::kInvalid:
+        throw ServiceFailure("invalid message from " + describe(peer(in.peer)) + ": " + in.detail);
+      case Incoming::Kind::kMessage:
+        break;
+    }
+    Peer& from = peer(in.peer);
+    const Envelope& e = in.envelope;
+    if (e.has_error())
+      throw ServiceFailure(describe(from) + " failed: " + e.error().message());
+    if (&from != &p) {  // the other service answered first: keep it for later
+      pending_[from.name].push_back(std::move(in.envelope));
+      continue;
+    }
+    check(e);
+    p.wait_seconds += seconds_between(t0, Clock::now());
+    return in.envelope;
+  }
+}
+
+void Orchestrator::handshake() {
+  const auto t0 = Clock::now();
+  const auto limit = plumbing::Millis(static_cast<long>(scene_.run.connect_timeout * 1000.0));
+  auto missing = [&] { return (dem_.needed && !dem_.connected) || (fluid_.needed && !fluid_.connected); };
+  while (missing()) {
+    const auto left = limit - std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0);
+    Incoming in = socket_->receive(std::max(left, plumbing::Millis(0)));
+    if (in.kind == Incoming::Kind::kTimeout) {
+      std::string who;
+      if (dem_.needed && !dem_.connected) who += "dem_service";
+      if (fluid_.needed && !fluid_.connected) who += std::string(who.empty() ? "" : " and ") + "fluid_service";
+      throw ServiceFailure(who + " did not connect to " + socket_->endpoint() + " within " +
+                           std::to_string(scene_.run.connect_timeout) + " s (run.connect_timeout)");
+    }
+    if (in.kind == Incoming::Kind::kPeerLost) throw ServiceFailure(in.peer + " disconnected during the handshake");
+    auto refuse = [&](const std::string& why) {
+      Envelope err;
+      err.mutable_error()->set_role(wire::ROLE_COUPLER);
+      err.mutable_error()->set_message(why);
+      socket_->send(in.peer, err);
+      throw ServiceFailure("refused " + in.peer + ": " + why);
+    };
+    if (in.kind == Incoming::Kind::kInvalid) refuse(in.detail);
+    if (!in.envelope.has_hello()) refuse("expected Hello first, got " + plumbing::body_name(in.envelope));
+    Peer& p = peer(in.peer);
+    const wire::Hello& h = in.envelope.hello();
+    const wire::Role want = &p == &dem_ ? wire::ROLE_DEM : wire::ROLE_FLUID;
+    if (h.role() != want) refuse("routing id '" + in.peer + "' but role " + wire::Role_Name(h.role()));
+    if (!p.needed) refuse("this scene runs no " + describe(p));
+    if (p.connected) refuse("a second " + describe(p) + " connected");
+    p.connected = true;
+    p.hello = h;
+    log::info(describe(p), " connected");
+  }
+  if (fluid_.needed) {
+    const auto& caps = fluid_.hello.capabilities();
+    const std::string want = "model:" + scene_.fluid.model;
+    if (std::find(caps.begin(), caps.end(), want) == caps.end()) {
+      std::string offered;
+      for (const auto& c : caps)
+        if (c.rfind("model:", 0) == 0) offered += (offered.empty() ? "" : ", ") + c.substr(6);
+      throw InputError("fluid.model", "'" + scene_.fluid.model + "' is not offered by " + describe(fluid_) +
+                                          " (it offers: " + offered + ")");
+    }
+  }
+}
+
+void Orchestrator::send_setup() {
+  const std::size_t n = scene_.particles.size();
+  Envelope e;
+  wire::Setup* s = e.mutable_setup();
+  s->set_tick_seconds(time_.dt);
+  s->set_ticks_per_step(time_.ticks_per_coupling);
+  s->set_scene_hash(scene_.hash);
+  s->set_receive_timeout_seconds(scene_.run.step_timeout + 10.0);
+  wire::DemSetup* d = s->mutable_dem();
+  set_vec(d->mutable_gravity(), scene_.dem.gravity);
+  d->set_k_n(scene_.dem.k_n);
+  d->set_restitution(scene_.dem.restitution);
+  d->set_friction(scene_.dem.friction);
+  d->set_k_t_ratio(scene_.dem.k_t_ratio);
+  set_vec(d->mutable_box_lo(), scene_.box_lo);
+  set_vec(d->mutable_box_hi(), scene_.box_hi);
+  for (bool w : scene_.dem.walls) d->add_walls(w);
+  d->set_threads(scene_.dem.threads);
+  grain_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParticleSpec& p = scene_.particles[i];
+    for (int k = 0; k < 3; ++k) d->add_position(p.position[k]);
+    for (int k = 0; k < 3; ++k) d->add_velocity(p.velocity[k]);
+    for (int k = 0; k < 3; ++k) d->add_angular_velocity(0.0);
+    d->add_radius(0.5 * p.diameter);
+    d->add_density(p.density);
+    grain_[i] = {p.diameter, p.fine_diameter};
+  }
+  send(dem_, e);
+
+  if (fluid_.needed) {
+    Envelope f;
+    wire::Setup* fs = f.mutable_setup();
+    fs->set_tick_seconds(time_.dt);
+    fs->set_ticks_per_step(time_.ticks_per_coupling);
+    fs->set_scene_hash(scene_.hash);
+    fs->set_receive_timeout_seconds(scene_.run.step_timeout + 10.0);
+    wire::FluidSetup* fl = fs->mutable_fluid();
+    fl->set_model(scene_.fluid.model);
+    fl->set_nx(scene_.fluid.cells[0]);
+    fl->set_ny(scene_.fluid.cells[1]);
+    fl->set_nz(scene_.fluid.cells[2]);
+    set_vec(fl->mutable_box_lo(), scene_.box_lo);
+    set_vec(fl->mutable_box_hi(), scene_.box_hi);
+    fl->set_gas_density(scene_.gas.density);
+    fl->set_gas_viscosity(scene_.gas.viscosity);
+    set_vec(fl->mutable_uniform_velocity(), scene_.gas.velocity);
+    fl->add_inflow_time(0.0);
+    fl->add_inflow_velocity(scene_.gas.inflow_velocity);
+    fl->set_pressure_tolerance(scene_.fluid.pressure_tolerance);
+    fl->set_max_iterations(scene_.fluid.max_iterations);
+    fl->set_threads(scene_.fluid.threads);
+    send(fluid_, f);
+  }
+
+  const Envelope st = await(dem_, Envelope::kState, 0);
+  take_state(st.state(), true);
+  volume_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) volume_[i] = 4.0 / 3.0 * std::numbers::pi * std::pow(radius_[i], 3);
+  const std::size_t cells = static_cast<std::size_t>(scene_.fluid.cells[0]) * scene_.fluid.cells[1] * scene_.fluid.cells[2];
+  porosity_.assign(cells, 1.0);
+  if (fluid_.needed) {
+    const Envelope fl = await(fluid_, Envelope::kFields, 0);
+    take_fields(fl.fields());
+  } else {
+    gas_velocity_.assign(cells, Vec3{});
+    pressure_.assign(cells, 0.0);
+    pressure_gradient_.assign(cells, Vec3{});
+  }
+}
+
+void Orchestrator::take_state(const wire::State& s, bool with_radii) {
+  const std::size_t n = scene_.particles.size();
+  if (with_radii) radius_ = plumbing::get_scalars(s.radius(), n, "State.radius from dem_service");
+  position_ = plumbing::get_vec3(s.position(), n, "State.position from dem_service");
+  velocity_ = plumbing::get_vec3(s.velocity(), n, "State.velocity from dem_service");
+  dem_.compute_seconds += s.timing().compute_seconds();
+  last_state_.set_kinetic_energy(s.kinetic_energy());
+  last_state_.set_max_overlap_ratio(s.max_overlap_ratio());
+  last_state_.set_mean_contacts(s.mean_contacts());
+  last_state_.set_bed_height(s.bed_height());
+  last_state_.set_steps_done(s.steps_done());
+}
+
+void Orchestrator::take_fields(const wire::Fields& f) {
+  const std::size_t cells = porosity_.size();
+  gas_velocity_ = plumbing::get_vec3(f.velocity(), cells, "Fields.velocity from fluid_service");
+  pressure_ = plumbing::get_scalars(f.pressure(), cells, "Fields.pressure from fluid_service");
+  pressure_gradient_ = plumbing::get_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from fluid_service");
+  fluid_.compute_seconds += f.timing().compute_seconds();
+  fluid_iterations_ = f.iterations();
+  fluid_residual_ = f.residual();
+}
+
+// Fluid force on every particle from the current gas fields: drag with the scene's law
+// at the fine diameter, scaled by the coarse-grain factor (coarse_grain.hpp), plus the
+// pressure-gradient force -V_p grad p of the modified pressure and the hydrostatic
+// buoyancy -rho_g V_p g that the modified pressure leaves out.
+void Orchestrator::compute_fluid_forces() {
+  const std::size_t n = position_.size();
+  force_.assign(n, Vec3{});
+  if (!fluid_.needed) return;
+  const Vec3 lo = scene_.box_lo, hi = scene_.box_hi;
+  const auto& c = scene_.fluid.cells;
+  for (std::size_t i = 0; i < n; ++i) {
+    // The gas of the cell holding the particle centre (clamped to the grid).
+    int idx[3];
+    for (int k = 0; k < 3; ++k) {
+      const double f = (position_[i][k] - lo[k]) / (hi[k] - lo[k]) * c[k];
+      idx[k] = std::clamp(static_cast<int>(std::floor(f)), 0, c[k] - 1);
+    }
+    const std::size_t cell = static_cast<std::size_t>(idx[0]) + c[0] * (static_cast<std::size_t>(idx[1]) + c[1] * static_cast<std::size_t>(idx[2]));
+    const Vec3 slip = gas_velocity_[cell] - velocity_[i];
+    const double beta = coupling::coarse_beta(drag_, grain_[i], porosity_[cell], norm(slip), gas_);
+    force_[i] = beta * slip - volume_[i] * pressure_gradient_[cell] - gas_.density * volume_[i] * scene_.dem.gravity;
+  }
+}
+
+void Orchestrator::coupling_step() {
+  const Tick next = tick_ + time_.ticks_per_coupling;
+  if (fluid_.needed) {
+    // Serial staggered scheme (DESIGN.md): the gas advances first on the solid phase at
+    // tick_, then the particles advance under the new gas fields.
+    Envelope x;
+    x.set_sim_tick(tick_);
+    wire::Exchange* ex = x.mutable_exchange();
+    plumbing::put(porosity_, ex->mutable_porosity());
+    plumbing::put(std::vector<Vec3>(porosity_.size()), ex->mutable_solid_velocity());
+    plumbing::put(std::vector<double>(porosity_.size(), 0.0), ex->mutable_beta());
+    send(fluid_, x);
+    Envelope a;
+    a.set_sim_tick(tick_);
+    a.mutable_advance()->set_until_tick(next);
+    send(fluid_, a);
+    const Envelope f = await(fluid_, Envelope::kFields, next);
+    take_fields(f.fields());
+  }
+  const auto t0 = Clock::now();
+  compute_fluid_forces();
+  Envelope fe;
+  fe.set_sim_tick(tick_);
+  plumbing::put(force_, fe.mutable_forces()->mutable_force());
+  coupler_seconds_ += seconds_between(t0, Clock::now());
+  send(dem_, fe);
+  Envelope a;
+  a.set_sim_tick(tick_);
+  a.mutable_advance()->set_until_tick(next);
+  send(dem_, a);
+  const Envelope st = await(dem_, Envelope::kState, next);
+  take_state(st.state(), false);
+  tick_ = next;
+  ++coupling_steps_;
+}
+
+void Orchestrator::record_series() {
+  const auto t0 = Clock::now();
+  out_->append("time", time_.seconds(tick_));
+  out_->append("kinetic_energy", last_state_.kinetic_energy());
+  out_->append("max_overlap_ratio", last_state_.max_overlap_ratio());
+  out_->append("mean_contacts", last_state_.mean_contacts());
+  out_->append("bed_height", last_state_.bed_height());
+  if (fluid_.needed) out_->append("pressure_iterations", static_cast<double>(fluid_iterations_));
+  for (long long id : scene_.output.track) {
+    const std::string base = "particle_" + std::to_string(id);
+    out_->append(base + "/position", position_[static_cast<std::size_t>(id)]);
+    out_->append(base + "/velocity", velocity_[static_cast<std::size_t>(id)]);
+    out_->append(base + "/fluid_force", force_.empty() ? Vec3{} : force_[static_cast<std::size_t>(id)]);
+  }
+  output_seconds_ += seconds_between(t0, Clock::now());
+}
+
+void Orchestrator::write_frame() {
+  const auto t0 = Clock::now();
+  const plumbing::FrameParticles p{position_, velocity_, radius_};
+  const plumbing::FrameFields f{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2],
+                                porosity_, gas_velocity_, pressure_};
+  out_->write_frame(out_->frames_written(), time_.seconds(tick_), p, &f);
+  output_seconds_ += seconds_between(t0, Clock::now());
+}
+
+void Orchestrator::print_progress(bool final) {
+  const auto now = Clock::now();
+  if (!final && seconds_between(last_progress_, now) < 2.0) return;
+  last_progress_ = now;
+  const double wall = seconds_between(start_, now);
+  const double t = time_.seconds(tick_), t_end = time_.seconds(end_tick_);
+  const double rate = wall > 0 ? static_cast<double>(tick_) / wall : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(end_tick_ - tick_) / rate : 0.0;
+  char line[200];
+  std::snprintf(line, sizeof line, "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s",
+                t, t_end, 100.0 * t / t_end, rate, wall, eta);
+  log::info(line);
+}
+
+void Orchestrator::stop_services(const std::string& reason) {
+  for (Peer* p : {&dem_, &fluid_}) {
+    if (!p->connected) continue;
+    Envelope e;
+    e.set_sim_tick(tick_);
+    e.mutable_shutdown()->set_reason(reason);
+    socket_->send(p->name, e);
+  }
+}
+
+void Orchestrator::write_summary(const std::string& status, const std::string& error) {
+  const double wall = seconds_between(start_, Clock::now());
+  const auto& traffic = socket_->stats();
+  double waiting = dem_.wait_seconds + fluid_.wait_seconds;
+  double service_compute = dem_.compute_seconds + fluid_.compute_seconds;
+  const double messaging = std::max(0.0, waiting - service_compute) + traffic.encode_seconds + traffic.decode_seconds;
+  plumbing::Json j;
+  j.set("status", status);
+  if (!error.empty()) j.set("error", error);
+  j.set("scene", scene_.name);
+  j.set("scene_hash", scene_.hash);
+  j.set("wall_seconds", wall);
+  j.set("sim_seconds", time_.seconds(tick_));
+  j.set("particles", position_.size());
+  j.set("dem_steps", static_cast<long long>(tick_));
+  j.set("dem_time_step", time_.dt);
+  j.set("coupling_interval", time_.coupling_interval());
+  j.set("coupling_steps", coupling_steps_);
+  j.set("particle_steps_per_second", wall > 0 ? static_cast<double>(tick_) * static_cast<double>(position_.size()) / wall : 0.0);
+  plumbing::Json& share = j.object("wall_share");
+  if (wall > 0) {
+    share.set("dem", dem_.compute_seconds / wall);
+    share.set("fluid", fluid_.compute_seconds / wall);
+    share.set("coupler", coupler_seconds_ / wall);
+    share.set("output", output_seconds_ / wall);
+    share.set("messaging", messaging / wall);
+  }
+  plumbing::Json& msg = j.object("messaging");
+  msg.set("messages_sent", static_cast<long long>(traffic.messages_sent));
+  msg.set("messages_received", static_cast<long long>(traffic.messages_received));
+  msg.set("bytes_sent", static_cast<long long>(traffic.bytes_sent));
+  msg.set("bytes_received", static_cast<long long>(traffic.bytes_received));
+  msg.set("seconds", messaging);
+  if (!scene_.output.track.empty() && !velocity_.empty()) {
+    plumbing::Json& tr = j.object("tracked");
+    for (long long id : scene_.output.track) {
+      const auto i = static_cast<std::size_t>(id);
+      plumbing::Json& t = tr.object(std::to_string(id));
+      t.set("diameter", 2.0 * radius_[i]);
+      t.set("fine_diameter", grain_[i].d_fine);
+      t.set("final_position", std::vector<double>{position_[i].x, position_[i].y, position_[i].z});
+      t.set("final_velocity", std::vector<double>{velocity_[i].x, velocity_[i].y, velocity_[i].z});
+    }
+  }
+  j.write(out_dir_ + "/summary.json");
+}
+
+int Orchestrator::run() {
+  start_ = last_progress_ = Clock::now();
+  int code = kExitOk;
+  std::string status = "ok", error;
+  try {
+    out_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5");
+    out_->set_attribute("scene", scene_.text);
+    out_->set_attribute("scene_hash", scene_.hash);
+    out_->set_attribute("dem_time_step", time_.dt);
+    out_->set_attribute("coupling_interval", time_.coupling_interval());
+    socket_ = std::make_unique<plumbing::CouplerSocket>(endpoint_);
+    log::info("scene '", scene_.name, "': ", scene_.particles.size(), " particles, DEM step ", time_.dt,
+              " s, ", time_.ticks_per_coupling, " DEM steps per coupling interval of ",
+              time_.coupling_interval(), " s, ", end_tick_ / time_.ticks_per_coupling, " coupling steps");
+    log::info("listening on ", socket_->endpoint());
+    handshake();
+    send_setup();
+    record_series();
+    write_frame();
+    while (tick_ < end_tick_) {
+      coupling_step();
+      record_series();
+      if (tick_ % ticks_per_frame_ == 0 || tick_ == end_tick_) write_frame();
+      print_progress(false);
+    }
+    print_progress(true);
+    stop_services("run complete");
+  } catch (const InputError& e) {
+    code = kExitBadInput;
+    status = "bad_input";
+    error = e.what();
+  } catch (const std::exception& e) {
+    code = kExitRunFailed;
+    status = "failed";
+    error = e.what();
+  }
+  if (code != kExitOk) {
+    log::error(error);
+    if (socket_) stop_services("run stopped: " + error);
+  }
+  try {
+    if (out_) out_->flush();
+    if (socket_) write_summary(status, error);
+  } catch (const std::exception& e) {
+    log::error("while saving the output: ", e.what());
+    if (code == kExitOk) code = kExitRunFailed;
+  }
+  out_.reset();
+  if (code == kExitOk) log::info("results in ", out_dir_, "/run.h5 and ", out_dir_, "/summary.json");
+  return code;
+}
+
+}  // namespace cgc::coupler

@@ -1,1 +1,74 @@
-// in progress
+#include "service.hpp"
+
+#include <omp.h>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "plumbing/arrays.hpp"
+
+namespace cgc::dem_service {
+
+namespace wire = cgcosim::wire;
+using plumbing::Envelope;
+
+namespace {
+Vec3 vec(const wire::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+std::string DemService::program() const { return "dem_service 0.1.0"; }
+
+void DemService::setup(const wire::Setup& s, Envelope& answer) {
+  if (!s.has_dem()) throw RunError("Setup for dem_service carries no DemSetup");
+  const wire::DemSetup& d = s.dem();
+  if (d.threads() > 0) omp_set_num_threads(d.threads());
+
+  dem::Params p;
+  p.gravity = vec(d.gravity());
+  p.contact.k_n = d.k_n();
+  p.contact.restitution = d.restitution();
+  p.contact.friction = d.friction();
+  p.contact.k_t_ratio = d.k_t_ratio();
+  p.walls.lo = vec(d.box_lo());
+  p.walls.hi = vec(d.box_hi());
+  if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
+  for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
+  p.dt = s.tick_seconds();
+
+  const std::size_t n = static_cast<std::size_t>(d.radius_size());
+  const auto x = plumbing::get_vec3(d.position(), n, "DemSetup.position");
+  const auto v = plumbing::get_vec3(d.velocity(), n, "DemSetup.velocity");
+  const auto w = plumbing::get_vec3(d.angular_velocity(), n, "DemSetup.angular_velocity");
+  const auto r = plumbing::get_scalars(d.radius(), n, "DemSetup.radius");
+  const auto rho = plumbing::get_scalars(d.density(), n, "DemSetup.density");
+  std::vector<dem::Particle> particles(n);
+  for (std::size_t i = 0; i < n; ++i) particles[i] = {x[i], v[i], w[i], r[i], rho[i]};
+
+  solver_ = std::make_unique<dem::Solver>(p, std::move(particles));
+  log::info(n, " particles, dt = ", p.dt, " s, ", omp_get_max_threads(), " threads");
+  fill_state(answer, true);
+}
+
+void DemService::accept(const Envelope& data) {
+  if (!data.has_forces()) throw RunError("dem_service takes Forces, got " + plumbing::body_name(data));
+  solver_->set_external_forces(plumbing::get_vec3(data.forces().force(), solver_->size(), "Forces.force"));
+}
+
+void DemService::advance(Tick from, Tick until, Envelope& answer) {
+  solver_->advance(until - from);
+  fill_state(answer, false);
+}
+
+void DemService::fill_state(Envelope& answer, bool with_radii) const {
+  wire::State* st = answer.mutable_state();
+  plumbing::put(solver_->positions(), st->mutable_position());
+  plumbing::put(solver_->velocities(), st->mutable_velocity());
+  if (with_radii) plumbing::put(solver_->radii(), st->mutable_radius());
+  const dem::Diagnostics diag = solver_->diagnostics();
+  st->set_kinetic_energy(diag.kinetic_energy);
+  st->set_max_overlap_ratio(diag.max_overlap_ratio);
+  st->set_mean_contacts(diag.mean_contacts);
+  st->set_bed_height(diag.bed_height);
+  st->set_steps_done(solver_->steps_done());
+}
+
+}  // namespace cgc::dem_service

@@ -1,1 +1,87 @@
-// in progress
+#include "service.hpp"
+
+#include <omp.h>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "plumbing/arrays.hpp"
+
+namespace cgc::fluid_service {
+
+namespace wire = cgcosim::wire;
+using plumbing::Envelope;
+
+namespace {
+Vec3 vec(const wire::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+std::string FluidService::program() const { return "fluid_service 0.1.0"; }
+
+std::vector<std::string> FluidService::capabilities() const {
+  std::vector<std::string> out;
+  for (const std::string& name : fluid::models().names()) out.push_back("model:" + name);
+  return out;
+}
+
+void FluidService::setup(const wire::Setup& s, Envelope& answer) {
+  if (!s.has_fluid()) throw RunError("Setup for fluid_service carries no FluidSetup");
+  const wire::FluidSetup& f = s.fluid();
+  if (f.threads() > 0) omp_set_num_threads(f.threads());
+  if (f.nx() < 1 || f.ny() < 1 || f.nz() < 1) throw RunError("FluidSetup has an empty grid");
+  tick_seconds_ = s.tick_seconds();
+
+  setup_.grid = Grid{f.nx(), f.ny(), f.nz(), vec(f.box_lo()), vec(f.box_hi())};
+  setup_.gas = {f.gas_density(), f.gas_viscosity()};
+  setup_.uniform_velocity = vec(f.uniform_velocity());
+  if (f.inflow_time_size() != f.inflow_velocity_size())
+    throw RunError("FluidSetup inflow schedule: times and velocities differ in length");
+  for (int i = 0; i < f.inflow_time_size(); ++i)
+    setup_.inflow.points.emplace_back(f.inflow_time(i), f.inflow_velocity(i));
+  setup_.pressure_tolerance = f.pressure_tolerance();
+  setup_.max_iterations = f.max_iterations();
+
+  model_ = fluid::make_model(f.model(), setup_, "FluidSetup.model");
+  const std::size_t n = setup_.grid.cells();
+  exchange_.porosity.assign(n, 1.0);
+  exchange_.solid_velocity.assign(n, Vec3{});
+  exchange_.beta.assign(n, 0.0);
+  log::info("model ", f.model(), " on ", f.nx(), " x ", f.ny(), " x ", f.nz(), " cells, ",
+            omp_get_max_threads(), " threads");
+  fill_fields(answer);
+}
+
+void FluidService::accept(const Envelope& data) {
+  if (!data.has_exchange())
+    throw RunError("fluid_service takes Exchange, got " + plumbing::body_name(data));
+  const std::size_t n = setup_.grid.cells();
+  const wire::Exchange& x = data.exchange();
+  exchange_.porosity = plumbing::get_scalars(x.porosity(), n, "Exchange.porosity");
+  exchange_.solid_velocity = plumbing::get_vec3(x.solid_velocity(), n, "Exchange.solid_velocity");
+  exchange_.beta = plumbing::get_scalars(x.beta(), n, "Exchange.beta");
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!(exchange_.porosity[c] > 0.0 && exchange_.porosity[c] <= 1.0))
+      throw RunError("Exchange.porosity[" + std::to_string(c) + "] = " +
+                     std::to_string(exchange_.porosity[c]) + " is outside (0, 1]");
+    if (exchange_.beta[c] < 0.0)
+      throw RunError("Exchange.beta[" + std::to_string(c) + "] is negative");
+  }
+}
+
+void FluidService::advance(Tick from, Tick until, Envelope& answer) {
+  const double t = static_cast<double>(from) * tick_seconds_;
+  const double dt = static_cast<double>(until - from) * tick_seconds_;
+  last_ = model_->advance(t, dt, exchange_);
+  fill_fields(answer);
+}
+
+void FluidService::fill_fields(Envelope& answer) const {
+  const fluid::Fields& f = model_->fields();
+  wire::Fields* out = answer.mutable_fields();
+  plumbing::put(f.velocity, out->mutable_velocity());
+  plumbing::put(f.pressure, out->mutable_pressure());
+  plumbing::put(f.pressure_gradient, out->mutable_pressure_gradient());
+  out->set_iterations(last_.iterations);
+  out->set_residual(last_.residual);
+}
+
+}  // namespace cgc::fluid_service

@@ -1,0 +1,214 @@
+#include "plumbing/h5.hpp"
+
+#include <hdf5.h>
+
+#include "core/error.hpp"
+
+namespace cgc::plumbing {
+namespace {
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw RunError("HDF5: cannot " + what);
+}
+hid_t check_id(hid_t id, const std::string& what) {
+  if (id < 0) throw RunError("HDF5: cannot " + what);
+  return id;
+}
+
+/// Opens group `path`, creating it and its parents when missing.
+hid_t open_groups(hid_t file, const std::string& path) {
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  hid_t g = H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0
+                ? H5Gopen2(file, path.c_str(), H5P_DEFAULT)
+                : H5Gcreate2(file, path.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  return check_id(g, "open group " + path);
+}
+
+void write_dataset(hid_t file, const std::string& path, const double* data,
+                   const std::vector<hsize_t>& dims) {
+  const auto slash = path.rfind('/');
+  hid_t parent = slash == 0 || slash == std::string::npos ? H5Gopen2(file, "/", H5P_DEFAULT)
+                                                          : open_groups(file, path.substr(0, slash));
+  hid_t space = check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                         "create dataspace for " + path);
+  const std::string leaf = path.substr(slash + 1);
+  hid_t ds = check_id(H5Dcreate2(parent, leaf.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + path);
+  hsize_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  if (count > 0) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + path);
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Gclose(parent);
+}
+
+void string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.empty() ? 1 : value.size());
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = check_id(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                     "create attribute " + name);
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(a, type, padded.data()), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void double_attribute(hid_t obj, const std::string& name, double value) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  hid_t a = check_id(H5Acreate2(obj, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT),
+                     "create attribute " + name);
+  check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+}  // namespace
+
+RunFile::RunFile(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw RunError("cannot create " + path);
+}
+
+RunFile::~RunFile() {
+  try {
+    flush();
+  } catch (...) {
+  }
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void RunFile::set_attribute(const std::string& name, const std::string& value) {
+  string_attribute(file_, name, value);
+}
+void RunFile::set_attribute(const std::string& name, double value) { double_attribute(file_, name, value); }
+
+void RunFile::append(const std::string& name, const double* values, std::size_t width) {
+  Series& s = series_[name];
+  if (s.pending.empty() && s.rows_on_disk == 0) s.width = width;
+  CGC_ASSERT(s.width == width, "series " + name + " changed width");
+  s.pending.insert(s.pending.end(), values, values + width);
+}
+
+void RunFile::flush() {
+  if (file_ < 0) return;
+  for (auto& [name, s] : series_) {
+    if (s.pending.empty()) continue;
+    const std::string path = "/series/" + name;
+    const hsize_t rows = s.pending.size() / s.width;
+    const int rank = s.width == 1 ? 1 : 2;
+    hid_t ds;
+    if (s.rows_on_disk == 0 && H5Lexists(file_, path.c_str(), H5P_DEFAULT) <= 0) {
+      hid_t group = open_groups(file_, "/series");
+      hsize_t dims[2] = {0, s.width}, maxdims[2] = {H5S_UNLIMITED, s.width}, chunk[2] = {1024, s.width};
+      hid_t space = H5Screate_simple(rank, dims, maxdims);
+      hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_chunk(dcpl, rank, chunk);
+      hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+      H5Pset_create_intermediate_group(lcpl, 1);  // names like "particle_0/velocity"
+      ds = check_id(H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT),
+                    "create series " + name);
+      H5Pclose(lcpl);
+      H5Pclose(dcpl);
+      H5Sclose(space);
+      H5Gclose(group);
+    } else {
+      ds = check_id(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "open series " + name);
+    }
+    hsize_t newdims[2] = {s.rows_on_disk + rows, s.width};
+    check(H5Dset_extent(ds, newdims), "extend series " + name);
+    hid_t fspace = H5Dget_space(ds);
+    hsize_t start[2] = {s.rows_on_disk, 0}, count[2] = {rows, s.width};
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    hid_t mspace = H5Screate_simple(rank, count, nullptr);
+    check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, s.pending.data()),
+          "append to series " + name);
+    H5Sclose(mspace);
+    H5Sclose(fspace);
+    H5Dclose(ds);
+    s.rows_on_disk += rows;
+    s.pending.clear();
+  }
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush the run file");
+}
+
+void RunFile::write(const std::string& path, const double* data, const std::vector<std::uint64_t>& dims) {
+  write_dataset(file_, path, data, std::vector<hsize_t>(dims.begin(), dims.end()));
+}
+
+void RunFile::write_frame(std::size_t index, double time, const FrameParticles& p,
+                          const FrameFields* f) {
+  const std::string base = "/frames/" + std::to_string(index);
+  const hsize_t n = p.radius.size();
+  write_dataset(file_, base + "/particles/position", &p.position.data()->x, {n, 3});
+  write_dataset(file_, base + "/particles/velocity", &p.velocity.data()->x, {n, 3});
+  write_dataset(file_, base + "/particles/radius", p.radius.data(), {n});
+  if (f != nullptr) {
+    const hsize_t nz = f->nz, ny = f->ny, nx = f->nx;
+    write_dataset(file_, base + "/fields/porosity", f->porosity.data(), {nz, ny, nx});
+    write_dataset(file_, base + "/fields/gas_velocity", &f->gas_velocity.data()->x, {nz, ny, nx, 3});
+    write_dataset(file_, base + "/fields/pressure", f->pressure.data(), {nz, ny, nx});
+  }
+  hid_t g = open_groups(file_, base);
+  double_attribute(g, "time", time);
+  H5Gclose(g);
+  ++frames_;
+  flush();
+}
+
+Dataset read_dataset(const std::string& path, const std::string& name, const std::string& field) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw InputError(field, "cannot open HDF5 file '" + path + "'");
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) {
+    H5Fclose(file);
+    throw InputError(field, "'" + path + "' has no dataset " + name);
+  }
+  hid_t ds = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  hid_t space = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  Dataset out;
+  std::size_t count = 1;
+  for (hsize_t d : dims) { out.dims.push_back(d); count *= d; }
+  out.values.resize(count);
+  herr_t st = count ? H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()) : 0;
+  H5Sclose(space);
+  H5Dclose(ds);
+  H5Fclose(file);
+  if (st < 0) throw InputError(field, "cannot read " + name + " from '" + path + "'");
+  return out;
+}
+
+std::string read_attribute(const std::string& path, const std::string& name) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) return "";
+  std::string out;
+  if (H5Aexists(file, name.c_str()) > 0) {
+    hid_t a = H5Aopen(file, name.c_str(), H5P_DEFAULT);
+    hid_t type = H5Aget_type(a);
+    const std::size_t size = H5Tget_size(type);
+    std::vector<char> buf(size + 1, '\0');
+    hid_t mem = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mem, size);
+    if (H5Aread(a, mem, buf.data()) >= 0) out = buf.data();
+    H5Tclose(mem);
+    H5Tclose(type);
+    H5Aclose(a);
+  }
+  H5Fclose(file);
+  return out;
+}
+
+}  // namespace cgc::plumbing

@@ -1,0 +1,83 @@
+#pragma once
+// HDF5 output of a run (run.h5, layout in README.md "Output"): root attributes, time
+// series appended row by row (buffered, written at every flush), and frames of particles
+// and fields. The file is flushed after every frame, so a killed run leaves a readable
+// file. Also a minimal reader, for settled beds and tests.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace cgc::plumbing {
+
+/// Particle arrays of one frame, by particle id.
+struct FrameParticles {
+  const std::vector<Vec3>& position;  ///< [m]
+  const std::vector<Vec3>& velocity;  ///< [m/s]
+  const std::vector<double>& radius;  ///< [m]
+};
+
+/// Cell arrays of one frame (flat index i + nx (j + ny k), stored as [nz][ny][nx]).
+struct FrameFields {
+  int nx, ny, nz;
+  const std::vector<double>& porosity;
+  const std::vector<Vec3>& gas_velocity;  ///< [m/s]
+  const std::vector<double>& pressure;    ///< [Pa]
+};
+
+class RunFile {
+ public:
+  /// Creates (or truncates) the file at `path`.
+  explicit RunFile(const std::string& path);
+  ~RunFile();
+  RunFile(const RunFile&) = delete;
+  RunFile& operator=(const RunFile&) = delete;
+
+  void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, double value);
+
+  /// Appends a row of `width` values to /series/<name> (buffered until flush()).
+  void append(const std::string& name, const double* values, std::size_t width = 1);
+  void append(const std::string& name, double value) { append(name, &value, 1); }
+  void append(const std::string& name, const Vec3& v) { append(name, &v.x, 3); }
+
+  /// Writes /frames/<index>/{particles,fields}/... with a `time` attribute, then flushes.
+  /// `fields` may be null (a DEM-only run).
+  void write_frame(std::size_t index, double time, const FrameParticles& particles,
+                   const FrameFields* fields);
+
+  /// Writes a whole dataset at `path` (groups created as needed), shape `dims`.
+  void write(const std::string& path, const double* data, const std::vector<std::uint64_t>& dims);
+
+  /// Writes buffered series rows and flushes the file to disk.
+  void flush();
+
+  std::size_t frames_written() const { return frames_; }
+
+ private:
+  struct Series {
+    std::size_t width = 1;
+    std::size_t rows_on_disk = 0;
+    std::vector<double> pending;
+  };
+  std::int64_t file_ = -1;
+  std::map<std::string, Series> series_;
+  std::size_t frames_ = 0;
+};
+
+/// A dataset read back: values in C order and the shape.
+struct Dataset {
+  std::vector<double> values;
+  std::vector<std::uint64_t> dims;
+};
+
+/// Reads dataset `name` of the HDF5 file at `path`; throws InputError naming `field`
+/// (the scene key that pointed at the file) when the file or dataset is missing.
+Dataset read_dataset(const std::string& path, const std::string& name, const std::string& field);
+
+/// Reads a string attribute of the root group ("" when absent).
+std::string read_attribute(const std::string& path, const std::string& name);
+
+}  // namespace cgc::plumbing

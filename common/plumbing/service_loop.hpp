@@ -1,0 +1,36 @@
+#pragma once
+// The lifecycle every service shares (docs/PROTOCOL.md): connect, Hello, Setup, then
+// answer data and Advance messages until Shutdown. A service supplies a handler with
+// three calls; its main() is then a few lines. Errors in the handler are reported to the
+// coupler as an Error message and end the service with exit code 1.
+#include <string>
+#include <vector>
+
+#include "core/ticks.hpp"
+#include "plumbing/transport.hpp"
+
+namespace cgc::plumbing {
+
+class ServiceHandler {
+ public:
+  virtual ~ServiceHandler() = default;
+  /// "dem" or "fluid": the routing id, and the role in Hello.
+  virtual cgcosim::wire::Role role() const = 0;
+  /// Program name and version for Hello.
+  virtual std::string program() const = 0;
+  /// What the service offers, announced in Hello (e.g. "model:uniform").
+  virtual std::vector<std::string> capabilities() const { return {}; }
+  /// Builds the solver from Setup and fills the first answer (State or Fields at tick 0).
+  virtual void setup(const cgcosim::wire::Setup& setup, Envelope& answer) = 0;
+  /// Takes a data message held over the next Advance (Forces for DEM, Exchange for
+  /// fluid). Throws RunError on a message it does not accept.
+  virtual void accept(const Envelope& data) = 0;
+  /// Advances from tick `from` to `until` and fills the answer.
+  virtual void advance(Tick from, Tick until, Envelope& answer) = 0;
+};
+
+/// Parses the service command line (`--connect ENDPOINT [--log-level L]
+/// [--timeout SECONDS]`), runs the lifecycle, and returns the exit code.
+int run_service(int argc, char** argv, ServiceHandler& handler);
+
+}  // namespace cgc::plumbing

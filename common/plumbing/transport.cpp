@@ -1,0 +1,252 @@
+#include "plumbing/transport.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <zmq.hpp>
+
+#include "core/error.hpp"
+
+namespace cgc::plumbing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void apply_options(zmq::socket_t& s, const LinkOptions& o) {
+  // A last Error or Shutdown still goes out when the process closes right after sending.
+  s.set(zmq::sockopt::linger, 1000);
+  s.set(zmq::sockopt::heartbeat_ivl, static_cast<int>(o.heartbeat_interval.count()));
+  s.set(zmq::sockopt::heartbeat_timeout, static_cast<int>(o.heartbeat_timeout.count()));
+  s.set(zmq::sockopt::heartbeat_ttl, static_cast<int>(o.heartbeat_timeout.count()));
+}
+
+/// Attaches a monitor (PAIR over inproc) reporting connection events of `s`.
+std::unique_ptr<zmq::socket_t> attach_monitor(zmq::socket_t& s, int events) {
+  static std::atomic<int> counter{0};
+  const std::string address = "inproc://cgc-monitor-" + std::to_string(counter++);
+  if (zmq_socket_monitor(s.handle(), address.c_str(), events) != 0)
+    throw RunError("cannot monitor socket: " + std::string(zmq_strerror(zmq_errno())));
+  auto m = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::pair);
+  m->set(zmq::sockopt::linger, 0);
+  m->connect(address);
+  return m;
+}
+
+struct MonitorEvent {
+  std::uint16_t event = 0;
+  std::int32_t value = 0;  ///< the connection's file descriptor for (dis)connect events
+};
+
+MonitorEvent read_event(zmq::socket_t& monitor) {
+  zmq::message_t head, address;
+  MonitorEvent ev;
+  if (!monitor.recv(head) || head.size() < 6) return ev;
+  (void)monitor.recv(address);
+  std::memcpy(&ev.event, head.data(), 2);
+  std::memcpy(&ev.value, static_cast<const char*>(head.data()) + 2, 4);
+  return ev;
+}
+
+/// Serialises straight into the ZeroMQ frame (one copy).
+zmq::message_t encode(const Envelope& e) {
+  zmq::message_t msg(e.ByteSizeLong());
+  if (!e.SerializeToArray(msg.data(), static_cast<int>(msg.size())))
+    throw RunError("cannot encode " + body_name(e));
+  return msg;
+}
+
+/// Decodes and checks version and sequence; fills `in` (kMessage or kInvalid).
+void decode(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& in) {
+  if (!in.envelope.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
+    in.kind = Incoming::Kind::kInvalid;
+    in.detail = "undecodable message of " + std::to_string(msg.size()) + " bytes";
+    return;
+  }
+  const Envelope& e = in.envelope;
+  if (e.protocol_version() != kProtocolVersion) {
+    in.kind = Incoming::Kind::kInvalid;
+    in.detail = "protocol version " + std::to_string(e.protocol_version()) + " in " +
+                body_name(e) + ", this build speaks version " + std::to_string(kProtocolVersion);
+    return;
+  }
+  if (e.sequence() != last_sequence + 1) {
+    in.kind = Incoming::Kind::kInvalid;
+    in.detail = "sequence number " + std::to_string(e.sequence()) + " in " + body_name(e) +
+                ", expected " + std::to_string(last_sequence + 1);
+    return;
+  }
+  last_sequence = e.sequence();
+  in.kind = Incoming::Kind::kMessage;
+}
+
+}  // namespace
+
+zmq::context_t& context() {
+  static zmq::context_t ctx(1);
+  return ctx;
+}
+
+std::string body_name(const Envelope& e) {
+  const auto* field = Envelope::descriptor()->FindFieldByNumber(static_cast<int>(e.body_case()));
+  if (field == nullptr) return "empty envelope";
+  return field->message_type()->name();
+}
+
+// ---------------------------------------------------------------- coupler end
+
+CouplerSocket::CouplerSocket(const std::string& endpoint, const LinkOptions& options) {
+  socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::router);
+  apply_options(*socket_, options);
+  socket_->set(zmq::sockopt::router_mandatory, 1);
+  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_DISCONNECTED);
+  try {
+    socket_->bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw RunError("coupler cannot bind " + endpoint + ": " + e.what());
+  }
+  endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
+}
+
+CouplerSocket::~CouplerSocket() = default;
+
+bool CouplerSocket::send(const std::string& peer, Envelope& envelope) {
+  const auto t0 = Clock::now();
+  envelope.set_protocol_version(kProtocolVersion);
+  envelope.set_sequence(++sent_[peer]);
+  zmq::message_t body = encode(envelope);
+  const std::size_t bytes = body.size();
+  try {
+    socket_->send(zmq::buffer(peer), zmq::send_flags::sndmore);
+    socket_->send(body, zmq::send_flags::none);
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EHOSTUNREACH) return false;
+    throw RunError("send to " + peer + " failed: " + e.what());
+  }
+  stats_.messages_sent++;
+  stats_.bytes_sent += bytes;
+  stats_.encode_seconds += seconds_since(t0);
+  return true;
+}
+
+Incoming CouplerSocket::receive(Millis deadline) {
+  const auto end = Clock::now() + deadline;
+  Incoming in;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
+    zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
+                               {monitor_->handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 2, std::max(left, Millis(0)));
+    if (items[0].revents & ZMQ_POLLIN) {
+      zmq::message_t id, body;
+      (void)socket_->recv(id);
+      if (!id.more()) continue;  // malformed: ROUTER always prefixes the routing id
+      (void)socket_->recv(body);
+      while (body.more()) {  // extra frames are not part of the protocol: drop them
+        zmq::message_t extra;
+        (void)socket_->recv(extra);
+      }
+      const auto t0 = Clock::now();
+      in.peer = id.to_string();
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+      peer_of_fd_[zmq_msg_get(body.handle(), ZMQ_SRCFD)] = in.peer;
+#pragma GCC diagnostic pop
+      decode(body, received_[in.peer], in);
+      stats_.messages_received++;
+      stats_.bytes_received += body.size();
+      stats_.decode_seconds += seconds_since(t0);
+      return in;
+    }
+    if (items[1].revents & ZMQ_POLLIN) {
+      const MonitorEvent ev = read_event(*monitor_);
+      auto it = peer_of_fd_.find(ev.value);
+      if (ev.event == ZMQ_EVENT_DISCONNECTED && it != peer_of_fd_.end()) {
+        in.kind = Incoming::Kind::kPeerLost;
+        in.peer = it->second;
+        in.detail = "connection closed";
+        peer_of_fd_.erase(it);
+        return in;
+      }
+      continue;
+    }
+    if (Clock::now() >= end) {
+      in.kind = Incoming::Kind::kTimeout;
+      return in;
+    }
+  }
+}
+
+void CouplerSocket::forget(const std::string& peer) {
+  sent_.erase(peer);
+  received_.erase(peer);
+}
+
+// ---------------------------------------------------------------- service end
+
+ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& role,
+                             const LinkOptions& options) {
+  socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::dealer);
+  apply_options(*socket_, options);
+  socket_->set(zmq::sockopt::routing_id, role);
+  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED);
+  try {
+    socket_->connect(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw RunError(role + " cannot connect to " + endpoint + ": " + e.what());
+  }
+}
+
+ServiceSocket::~ServiceSocket() = default;
+
+void ServiceSocket::send(Envelope& envelope) {
+  const auto t0 = Clock::now();
+  envelope.set_protocol_version(kProtocolVersion);
+  envelope.set_sequence(++sent_);
+  zmq::message_t body = encode(envelope);
+  stats_.bytes_sent += body.size();
+  socket_->send(body, zmq::send_flags::none);
+  stats_.messages_sent++;
+  stats_.encode_seconds += seconds_since(t0);
+}
+
+Incoming ServiceSocket::receive(Millis deadline) {
+  const auto end = Clock::now() + deadline;
+  Incoming in;
+  in.peer = "coupler";
+  for (;;) {
+    const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
+    zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
+                               {monitor_->handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 2, std::max(left, Millis(0)));
+    if (items[0].revents & ZMQ_POLLIN) {
+      zmq::message_t body;
+      (void)socket_->recv(body);
+      const auto t0 = Clock::now();
+      decode(body, received_, in);
+      stats_.messages_received++;
+      stats_.bytes_received += body.size();
+      stats_.decode_seconds += seconds_since(t0);
+      return in;
+    }
+    if (items[1].revents & ZMQ_POLLIN) {
+      const MonitorEvent ev = read_event(*monitor_);
+      if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
+      if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
+        in.kind = Incoming::Kind::kPeerLost;
+        in.detail = "connection to the coupler closed";
+        return in;
+      }
+      continue;
+    }
+    if (Clock::now() >= end) {
+      in.kind = Incoming::Kind::kTimeout;
+      return in;
+    }
+  }
+}
+
+}  // namespace cgc::plumbing

@@ -1,0 +1,113 @@
+#pragma once
+// The ZeroMQ transport of the protocol (docs/PROTOCOL.md). The coupler binds a ROUTER
+// socket; each service connects a DEALER whose routing id is its role ("dem", "fluid").
+// One protobuf Envelope per message. Every receive takes a deadline and returns a typed
+// outcome: a message, a timeout, a lost peer (its connection closed: the process died, or
+// ZeroMQ heartbeats gave up on a vanished host) or an invalid message (undecodable, wrong
+// protocol version, out-of-sequence). The same classes run over inproc:// endpoints in
+// unit tests.
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "cgcosim.pb.h"
+
+namespace zmq {
+class context_t;
+class socket_t;
+}  // namespace zmq
+
+namespace cgc::plumbing {
+
+using Envelope = cgcosim::wire::Envelope;
+using Millis = std::chrono::milliseconds;
+
+/// The protocol version this build speaks.
+constexpr std::uint32_t kProtocolVersion = cgcosim::wire::PROTOCOL_VERSION_CURRENT;
+
+/// What a receive produced.
+struct Incoming {
+  enum class Kind { kMessage, kTimeout, kPeerLost, kInvalid };
+  Kind kind = Kind::kTimeout;
+  std::string peer;      ///< routing id of the sender (coupler side) or "coupler"
+  Envelope envelope;     ///< valid when kind == kMessage
+  std::string detail;    ///< why, for kPeerLost and kInvalid
+};
+
+/// The process-wide ZeroMQ context (inproc:// endpoints need a shared one).
+zmq::context_t& context();
+
+/// Transport options shared by both ends.
+struct LinkOptions {
+  Millis heartbeat_interval{1000};  ///< ZMTP heartbeat interval (tcp liveness)
+  Millis heartbeat_timeout{6000};   ///< a peer silent this long is dropped
+};
+
+/// Counts the bytes and time spent moving messages (for summary.json).
+struct TrafficStats {
+  std::uint64_t messages_sent = 0, messages_received = 0;
+  std::uint64_t bytes_sent = 0, bytes_received = 0;
+  double encode_seconds = 0.0;  ///< serialising envelopes and handing them to ZeroMQ
+  double decode_seconds = 0.0;  ///< parsing received envelopes
+};
+
+/// The coupler's end: binds and talks to any number of named peers.
+class CouplerSocket {
+ public:
+  explicit CouplerSocket(const std::string& endpoint, const LinkOptions& options = {});
+  ~CouplerSocket();
+  CouplerSocket(const CouplerSocket&) = delete;
+  CouplerSocket& operator=(const CouplerSocket&) = delete;
+
+  /// The bound endpoint (for tcp://host:0, with the port the system chose).
+  const std::string& endpoint() const { return endpoint_; }
+
+  /// Sends to `peer`, stamping protocol version and this link's next sequence number.
+  /// Returns false when the peer is not (or no longer) connected.
+  bool send(const std::string& peer, Envelope& envelope);
+
+  /// Waits up to `deadline` for a message from any peer, or for a known peer to drop.
+  Incoming receive(Millis deadline);
+
+  /// Forgets a peer's sequence state (after an Error, before it reconnects).
+  void forget(const std::string& peer);
+
+  const TrafficStats& stats() const { return stats_; }
+
+ private:
+  std::unique_ptr<zmq::socket_t> socket_, monitor_;
+  std::string endpoint_;
+  std::map<std::string, std::uint64_t> sent_, received_;  ///< last sequence per peer
+  std::map<int, std::string> peer_of_fd_;                  ///< to name a dropped connection
+  TrafficStats stats_;
+};
+
+/// A service's end: connects to the coupler under its role name.
+class ServiceSocket {
+ public:
+  ServiceSocket(const std::string& endpoint, const std::string& role,
+                const LinkOptions& options = {});
+  ~ServiceSocket();
+  ServiceSocket(const ServiceSocket&) = delete;
+  ServiceSocket& operator=(const ServiceSocket&) = delete;
+
+  /// Sends to the coupler, stamping version and sequence number.
+  void send(Envelope& envelope);
+
+  /// Waits up to `deadline` for the coupler's next message, or for its connection to drop.
+  Incoming receive(Millis deadline);
+
+  const TrafficStats& stats() const { return stats_; }
+
+ private:
+  std::unique_ptr<zmq::socket_t> socket_, monitor_;
+  std::uint64_t sent_ = 0, received_ = 0;
+  bool connected_once_ = false;
+  TrafficStats stats_;
+};
+
+/// Human name of an envelope's body ("State", "Fields", ...), for messages and logs.
+std::string body_name(const Envelope& envelope);
+
+}  // namespace cgc::plumbing

@@ -1,0 +1,183 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/spring_dashpot.hpp"
+#include "coupling/drag.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+using plumbing::SceneReader;
+
+std::string fnv1a_hex(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+std::array<int, 3> cell_counts(SceneReader& r) {
+  const std::vector<double> c = r.numbers({"fluid.cells", std::vector<double>{1, 1, 1}, 1, 1e4, 3, 3, "",
+                                           "gas cells along x, y, z"});
+  std::array<int, 3> out{};
+  for (int k = 0; k < 3; ++k) {
+    if (c[k] != std::floor(c[k]))
+      throw InputError("fluid.cells[" + std::to_string(k) + "]", "expected a whole number of cells");
+    out[k] = static_cast<int>(c[k]);
+  }
+  return out;
+}
+
+/// Reads every key. With `describe`, only collects the declarations.
+Scene read(SceneReader& r) {
+  Scene s;
+  s.name = r.text({"name", "unnamed", {}, "short name of the scene"});
+  s.description = r.text({"description", "", {}, "what the scene shows"});
+
+  s.box_lo = r.vec3({"box.lo", std::nullopt, -1e6, 1e6, "m", "lower corner of the domain (walls and gas grid)"});
+  s.box_hi = r.vec3({"box.hi", std::nullopt, -1e6, 1e6, "m", "upper corner of the domain"});
+
+  s.gas.density = r.number({"gas.density", 1.2, 0.0, 1e5, true, "kg/m^3", "gas density rho_g"});
+  s.gas.viscosity = r.number({"gas.viscosity", 1.8e-5, 0.0, 1e3, true, "Pa s", "gas dynamic viscosity eta"});
+  s.gas.velocity = r.vec3({"gas.velocity", Vec3{}, -1e3, 1e3, "m/s", "gas velocity of the `uniform` fluid model"});
+  s.gas.inflow_velocity = r.number({"gas.inflow_velocity", 0.0, 0.0, 1e3, false, "m/s",
+                                    "superficial gas velocity v0 through the base"});
+
+  s.fluid.model = r.text({"fluid.model", "none", {}, "fluid model offered by the fluid service (`uniform`, ...); `none`: DEM only"});
+  s.fluid.cells = cell_counts(r);
+  s.fluid.pressure_tolerance = r.number({"fluid.pressure_tolerance", 1e-8, 0.0, 1e-1, true, "",
+                                         "relative residual of the pressure solve"});
+  s.fluid.max_iterations = static_cast<int>(r.integer({"fluid.max_iterations", 1000, 1, 1000000,
+                                                      "iteration limit of the pressure solve"}));
+  s.fluid.threads = static_cast<int>(r.integer({"fluid.threads", 0, 0, 1024, "OpenMP threads of the fluid service (0: its default)"}));
+
+  s.dem.gravity = r.vec3({"dem.gravity", Vec3{0.0, -9.81, 0.0}, -1e3, 1e3, "m/s^2", "gravitational acceleration"});
+  s.dem.k_n = r.number({"dem.stiffness", 1e4, 0.0, 1e12, true, "N/m", "normal spring stiffness k_n"});
+  s.dem.restitution = r.number({"dem.restitution", 0.5, 0.0, 1.0, true, "", "normal coefficient of restitution e"});
+  s.dem.friction = r.number({"dem.friction", 0.1, 0.0, 10.0, false, "", "Coulomb friction coefficient mu"});
+  s.dem.k_t_ratio = r.number({"dem.tangential_stiffness_ratio", 2.0 / 7.0, 0.0, 1.0, true, "",
+                              "tangential stiffness k_t / k_n"});
+  s.dem.time_step = r.number({"dem.time_step", 0.0, 0.0, 1.0, false, "s",
+                              "DEM step; 0: time_step_fraction x contact time, fitted to the coupling interval"});
+  s.dem.time_step_fraction = r.number({"dem.time_step_fraction", 0.05, 0.0, 0.2, true, "",
+                                       "automatic DEM step as a fraction of the contact time t_c"});
+  const char* faces[6] = {"dem.walls.x_min", "dem.walls.x_max", "dem.walls.y_min",
+                          "dem.walls.y_max", "dem.walls.z_min", "dem.walls.z_max"};
+  for (int f = 0; f < 6; ++f) s.dem.walls[f] = r.boolean({faces[f], true, "a planar wall on this box face"});
+  s.dem.threads = static_cast<int>(r.integer({"dem.threads", 0, 0, 1024, "OpenMP threads of the DEM service (0: its default)"}));
+
+  r.records("particles.list", 1, "particles placed one by one", [&](SceneReader& p, std::size_t i) {
+    ParticleSpec ps;
+    ps.diameter = p.number({"diameter", std::nullopt, 0.0, 10.0, true, "m", "simulated diameter d_c"});
+    ps.fine_diameter = p.number({"fine_diameter", ps.diameter, 0.0, 10.0, true, "m",
+                                 "diameter d_f the particle stands for (coarse grain; default: diameter)"});
+    ps.density = p.number({"density", 1000.0, 0.0, 1e5, true, "kg/m^3", "particle density rho_s"});
+    ps.position = p.vec3({"position", std::nullopt, -1e6, 1e6, "m", "initial centre"});
+    ps.velocity = p.vec3({"velocity", Vec3{}, -1e3, 1e3, "m/s", "initial velocity"});
+    const std::string at = "particles.list[" + std::to_string(i) + "]";
+    if (ps.fine_diameter > ps.diameter * (1.0 + 1e-12))
+      throw InputError(at + ".fine_diameter", "must not exceed diameter (" + YAML::Node(ps.diameter).as<std::string>() + " m)");
+    for (int k = 0; k < 3; ++k)
+      if (ps.position[k] - 0.5 * ps.diameter < s.box_lo[k] || ps.position[k] + 0.5 * ps.diameter > s.box_hi[k])
+        throw InputError(at + ".position", "the particle does not fit inside box.lo .. box.hi");
+    s.particles.push_back(ps);
+  });
+
+  s.coupling.interval = r.number({"coupling.interval", 1e-3, 0.0, 1.0, true, "s",
+                                  "coupling step = fluid step; a whole number of DEM steps"});
+  s.coupling.drag_law = r.text({"coupling.drag_law", "single_sphere_dalla_valle",
+                                coupling::drag_laws().names(), "drag law"});
+
+  s.run.duration = r.number({"run.duration", std::nullopt, 0.0, 1e6, true, "s", "simulated time"});
+  s.run.step_timeout = r.number({"run.step_timeout", 120.0, 0.0, 1e5, true, "s",
+                                 "longest wait for a service's answer before the run stops"});
+  s.run.connect_timeout = r.number({"run.connect_timeout", 30.0, 0.0, 1e5, true, "s",
+                                    "longest wait for the services to connect"});
+
+  s.output.frame_interval = r.number({"output.frame_interval", 0.1, 0.0, 1e6, true, "s",
+                                      "simulated time between frames in run.h5"});
+  for (double id : r.numbers({"output.track", std::vector<double>{}, 0, 1e12, 0, 1000, "",
+                              "particle ids written as position and velocity series"}))
+    s.output.track.push_back(static_cast<long long>(id));
+  for (std::size_t k = 0; k < s.output.track.size(); ++k)
+    if (!s.particles.empty() && static_cast<std::size_t>(s.output.track[k]) >= s.particles.size())
+      throw InputError("output.track[" + std::to_string(k) + "]",
+                       "particle id " + std::to_string(s.output.track[k]) + " does not exist (there are " +
+                           std::to_string(s.particles.size()) + ")");
+
+  for (int k = 0; k < 3; ++k)
+    if (!(s.box_hi[k] > s.box_lo[k]))
+      throw InputError("box.hi", "must exceed box.lo in every component");
+  return s;
+}
+
+}  // namespace
+
+Scene read_scene(const YAML::Node& doc) {
+  SceneReader r(doc);
+  Scene s = read(r);
+  r.reject_unknown();
+  YAML::Emitter out;
+  out << doc;
+  s.text = out.c_str();
+  s.hash = fnv1a_hex(s.text);
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& sets) {
+  std::ifstream f(path);
+  if (!f) throw InputError("scene", "cannot read '" + path + "'");
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError("scene", "'" + path + "' is not valid YAML: " + e.what());
+  }
+  return read_scene(SceneReader::with_overrides(doc, sets));
+}
+
+std::vector<plumbing::Declaration> scene_declarations() {
+  SceneReader r(YAML::Node(), true);
+  read(r);
+  return r.declarations();
+}
+
+TimeBase time_base(const Scene& s) {
+  double m_min = std::numeric_limits<double>::infinity();
+  for (const auto& p : s.particles)
+    m_min = std::min(m_min, p.density * std::numbers::pi / 6.0 * p.diameter * p.diameter * p.diameter);
+  // The stiffest, lightest contact: two of the lightest particles (m_eff = m/2).
+  const double t_c = contact_time(s.dem.k_n, s.dem.restitution, 0.5 * m_min);
+  TimeBase tb;
+  std::ostringstream msg;
+  msg.precision(6);
+  if (s.dem.time_step == 0.0) {
+    const double dt0 = s.dem.time_step_fraction * t_c;
+    tb.ticks_per_coupling = static_cast<Tick>(std::ceil(s.coupling.interval / dt0 * (1.0 - 1e-12)));
+    tb.dt = s.coupling.interval / static_cast<double>(tb.ticks_per_coupling);
+  } else {
+    // Velocity Verlet on an undamped spring is stable below 2/omega_0 = (2/pi) t_c; the
+    // contact is resolved with fewer than 5 steps well before that, so 5 is the bound.
+    if (s.dem.time_step > t_c / 5.0) {
+      msg << s.dem.time_step << " s resolves the contact time t_c = " << t_c
+          << " s with fewer than 5 steps; allowed up to " << t_c / 5.0 << " s";
+      throw InputError("dem.time_step", msg.str());
+    }
+    tb.dt = s.dem.time_step;
+    tb.ticks_per_coupling = whole_steps(s.coupling.interval, tb.dt, "coupling.interval");
+  }
+  return tb;
+}
+
+}  // namespace cgc::coupler

@@ -1,0 +1,92 @@
+#pragma once
+// The scene: everything a run needs, read from YAML by the coupler (the only process that
+// reads it) and validated strictly. Every key is declared once in scene.cpp with type,
+// default, unit, range and doc; docs/SCENES.md is generated from those declarations
+// (`coupler --describe`).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/ticks.hpp"
+#include "core/vec3.hpp"
+#include "plumbing/scene_reader.hpp"
+
+namespace cgc::coupler {
+
+/// One explicitly placed particle.
+struct ParticleSpec {
+  double diameter = 0.0;       ///< simulated diameter d_c [m]
+  double fine_diameter = 0.0;  ///< represented diameter d_f [m] (= diameter when resolved)
+  double density = 0.0;        ///< [kg/m^3]
+  Vec3 position, velocity;     ///< [m], [m/s]
+};
+
+struct Scene {
+  std::string text;            ///< the scene after overrides, as YAML
+  std::string hash;            ///< hex digest of `text`
+  std::string name, description;
+
+  Vec3 box_lo, box_hi;         ///< the domain [m]
+
+  struct Gas {
+    double density = 1.2;            ///< [kg/m^3]
+    double viscosity = 1.8e-5;       ///< [Pa s]
+    Vec3 velocity;                   ///< uniform gas velocity (model `uniform`) [m/s]
+    double inflow_velocity = 0.0;    ///< superficial inflow over the base [m/s]
+  } gas;
+
+  struct Fluid {
+    std::string model = "none";      ///< "none": no fluid service (DEM only)
+    std::array<int, 3> cells{1, 1, 1};
+    double pressure_tolerance = 1e-8;
+    int max_iterations = 1000;
+    int threads = 0;
+  } fluid;
+
+  struct Dem {
+    Vec3 gravity{0.0, -9.81, 0.0};
+    double k_n = 1e4, restitution = 0.5, friction = 0.1, k_t_ratio = 2.0 / 7.0;
+    double time_step = 0.0;          ///< 0: automatic (fraction of the contact time)
+    double time_step_fraction = 0.05;
+    std::array<bool, 6> walls{true, true, true, true, true, true};
+    int threads = 0;
+  } dem;
+
+  std::vector<ParticleSpec> particles;
+
+  struct Coupling {
+    double interval = 1e-3;          ///< coupling step = fluid step [s]
+    std::string drag_law = "single_sphere_dalla_valle";
+  } coupling;
+
+  struct Run {
+    double duration = 1.0;           ///< simulated time [s]
+    double step_timeout = 120.0;     ///< longest wait for one answer [s]
+    double connect_timeout = 30.0;   ///< longest wait for services to say Hello [s]
+  } run;
+
+  struct Output {
+    double frame_interval = 0.1;     ///< [s]
+    std::vector<long long> track;    ///< particle ids whose position and velocity are series
+  } output;
+
+  bool needs_fluid() const { return fluid.model != "none"; }
+};
+
+/// Reads and validates the scene at `path` after `--set key=value` overrides. Throws
+/// InputError (exit 2) naming the field.
+Scene load_scene(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// Reads and validates a parsed document (`origin` names it in messages).
+Scene read_scene(const YAML::Node& doc);
+
+/// Every scene key with its type, default, range, unit and meaning.
+std::vector<plumbing::Declaration> scene_declarations();
+
+/// The DEM step and coupling interval of a scene: automatic dt = fraction x t_c of the
+/// lightest pair, lowered so that the coupling interval holds a whole number of steps; an
+/// explicit dt must divide the interval and stay below the stable bound. Prints nothing;
+/// throws InputError with the numbers.
+TimeBase time_base(const Scene& scene);
+
+}  // namespace cgc::coupler
