@@ -375,6 +375,9 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
   j.set("dem_time_step", time_.dt);
   j.set("coupling_interval", time_.coupling_interval());
   j.set("coupling_steps", coupling_steps_);
+  j.set("drag_law", scene_.coupling.drag_law);
+  j.object("gas").set("density", gas_.density).set("viscosity", gas_.viscosity);
+  j.set("gravity", std::vector<double>{scene_.dem.gravity.x, scene_.dem.gravity.y, scene_.dem.gravity.z});
   j.set("particle_steps_per_second", wall > 0 ? static_cast<double>(tick_) * static_cast<double>(position_.size()) / wall : 0.0);
   plumbing::Json& share = j.object("wall_share");
   if (wall > 0) {
@@ -397,6 +400,7 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
       plumbing::Json& t = tr.object(std::to_string(id));
       t.set("diameter", 2.0 * radius_[i]);
       t.set("fine_diameter", grain_[i].d_fine);
+      t.set("density", scene_.particles[i].density);
       t.set("final_position", std::vector<double>{position_[i].x, position_[i].y, position_[i].z});
       t.set("final_velocity", std::vector<double>{velocity_[i].x, velocity_[i].y, velocity_[i].z});
     }

@@ -28,6 +28,10 @@ std::string fnv1a_hex(const std::string& s) {
 }
 
 std::array<int, 3> cell_counts(SceneReader& r) {
+  if (r.describing()) {
+    r.numbers({"fluid.cells", std::vector<double>{1, 1, 1}, 1, 1e4, 3, 3, "", "gas cells along x, y, z"});
+    return {1, 1, 1};
+  }
   const std::vector<double> c = r.numbers({"fluid.cells", std::vector<double>{1, 1, 1}, 1, 1e4, 3, 3, "",
                                            "gas cells along x, y, z"});
   std::array<int, 3> out{};
@@ -86,6 +90,7 @@ Scene read(SceneReader& r) {
     ps.position = p.vec3({"position", std::nullopt, -1e6, 1e6, "m", "initial centre"});
     ps.velocity = p.vec3({"velocity", Vec3{}, -1e3, 1e3, "m/s", "initial velocity"});
     const std::string at = "particles.list[" + std::to_string(i) + "]";
+    if (p.describing()) return;
     if (ps.fine_diameter > ps.diameter * (1.0 + 1e-12))
       throw InputError(at + ".fine_diameter", "must not exceed diameter (" + YAML::Node(ps.diameter).as<std::string>() + " m)");
     for (int k = 0; k < 3; ++k)
@@ -116,6 +121,7 @@ Scene read(SceneReader& r) {
                        "particle id " + std::to_string(s.output.track[k]) + " does not exist (there are " +
                            std::to_string(s.particles.size()) + ")");
 
+  if (r.describing()) return s;
   for (int k = 0; k < 3; ++k)
     if (!(s.box_hi[k] > s.box_lo[k]))
       throw InputError("box.hi", "must exceed box.lo in every component");

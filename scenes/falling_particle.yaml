@@ -22,6 +22,7 @@ dem:
   stiffness: 1.0e4
   restitution: 0.5
   friction: 0.1
+  threads: 1            # two particles: threads would only add overhead
 
 particles:
   list:

@@ -6,20 +6,31 @@ include(GoogleTest)
 # cgc_add_gtest(NAME SOURCES ... LIBS ...): one GoogleTest executable, its tests
 # registered individually with ctest.
 function(cgc_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main cgc_warnings)
   target_compile_definitions(${name} PRIVATE
     CGC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CGC_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  set(serial FALSE)
+  if(ARG_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                       PROPERTIES LABELS "${ARG_LABELS}" RUN_SERIAL ${serial})
 endfunction()
 
-add_subdirectory(core)
-add_subdirectory(plumbing)
-add_subdirectory(dem)
-add_subdirectory(fluid)
-add_subdirectory(coupling)
-add_subdirectory(process)
+# CGC_SKIP_TEST_DIRS (a list) leaves suites out of a developer build; CI builds them all.
+set(CGC_SKIP_TEST_DIRS "" CACHE STRING "test folders not to build (developer use)")
+foreach(dir core plumbing dem fluid coupling process)
+  if(NOT dir IN_LIST CGC_SKIP_TEST_DIRS)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 
 add_test(NAME dependency_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rules.sh ${PROJECT_SOURCE_DIR})
+
+# docs/SCENES.md is the generated scene reference; it must match the code.
+add_test(NAME scene_reference_is_current
+         COMMAND sh -c "\"$1\" --describe | diff -u \"$2\" - || { echo 'docs/SCENES.md is stale: run coupler --describe > docs/SCENES.md'; exit 1; }"
+                 check $<TARGET_FILE:coupler> ${PROJECT_SOURCE_DIR}/docs/SCENES.md)

@@ -47,15 +47,14 @@ void write_dataset(hid_t file, const std::string& path, const double* data,
 
 void string_attribute(hid_t obj, const std::string& name, const std::string& value) {
   hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
+  H5Tset_size(type, value.size() + 1);  // NULLTERM: the size includes the terminator
   H5Tset_strpad(type, H5T_STR_NULLTERM);
   H5Tset_cset(type, H5T_CSET_UTF8);
   hid_t space = H5Screate(H5S_SCALAR);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   hid_t a = check_id(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                      "create attribute " + name);
-  const std::string padded = value.empty() ? std::string(1, '\0') : value;
-  check(H5Awrite(a, type, padded.data()), "write attribute " + name);
+  check(H5Awrite(a, type, value.c_str()), "write attribute " + name);
   H5Aclose(a);
   H5Sclose(space);
   H5Tclose(type);
@@ -200,10 +199,7 @@ std::string read_attribute(const std::string& path, const std::string& name) {
     hid_t type = H5Aget_type(a);
     const std::size_t size = H5Tget_size(type);
     std::vector<char> buf(size + 1, '\0');
-    hid_t mem = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mem, size);
-    if (H5Aread(a, mem, buf.data()) >= 0) out = buf.data();
-    H5Tclose(mem);
+    if (H5Tget_class(type) == H5T_STRING && H5Aread(a, type, buf.data()) >= 0) out = buf.data();
     H5Tclose(type);
     H5Aclose(a);
   }

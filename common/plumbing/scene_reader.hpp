@@ -91,6 +91,9 @@ class SceneReader {
   Vec3 vec3(const Vec3Spec& s);
   std::vector<double> numbers(const NumbersSpec& s);
 
+  /// True when only collecting declarations: skip checks between values.
+  bool describing() const { return describe_; }
+
   /// True when `key` is present (a section or a value).
   bool has(const std::string& key) const;
 

@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""Prints the headline figures of a finished run from its summary.json.
+
+usage: scripts/report.py RUN_DIR
+
+For tracked particles it prints the final velocity; when the run used a single-sphere
+drag law it also prints the analytic terminal velocity of each particle's fine diameter
+(root of the force balance, computed here independently of the C++ code).
+"""
+import json
+import math
+import sys
+
+
+def dalla_valle_terminal(d, rho_s, rho_g, eta, g):
+    """Terminal velocity of a sphere with Dalla Valle's C_d0 = (0.63 + 4.8/sqrt(Re))^2."""
+    def net(v):
+        re = rho_g * d * v / eta
+        cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+        return g * (1 - rho_g / rho_s) - 3 * rho_g * cd * v * v / (4 * rho_s * d)
+    lo, hi = 1e-9, 1e3
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if net(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    run = sys.argv[1]
+    with open(f"{run}/summary.json") as f:
+        s = json.load(f)
+    print(f"run: {run}  (scene {s['scene']}, status {s['status']})")
+    if s.get("error"):
+        print(f"  error: {s['error']}")
+    print(f"  simulated {s['sim_seconds']:.4g} s in {s['wall_seconds']:.1f} s wall; "
+          f"{s['particles']} particles, {s['dem_steps']} DEM steps of {s['dem_time_step']:.4g} s, "
+          f"{s['particle_steps_per_second']:.3g} particle-steps/s")
+    share = s.get("wall_share", {})
+    if share:
+        print("  wall time share: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in share.items()))
+    g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+    gas = s.get("gas", {})
+    for pid, t in s.get("tracked", {}).items():
+        v = t["final_velocity"]
+        speed = math.sqrt(sum(c * c for c in v))
+        line = (f"  particle {pid}: d = {1e3 * t['diameter']:.3g} mm standing for "
+                f"{1e3 * t['fine_diameter']:.3g} mm (s = {t['diameter'] / t['fine_diameter']:.3g}): "
+                f"final speed {speed:.5g} m/s")
+        if s.get("drag_law") == "single_sphere_dalla_valle" and gas:
+            vt = dalla_valle_terminal(t["fine_diameter"], t["density"], gas["density"], gas["viscosity"], g)
+            line += f"; analytic terminal {vt:.5g} m/s ({100 * (speed - vt) / vt:+.3f}%)"
+        print(line)
+    print(f"  results: {run}/run.h5, {run}/summary.json, logs {run}/*.log")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

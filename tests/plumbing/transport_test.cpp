@@ -1,0 +1,134 @@
+// The transport over inproc:// (same classes as ipc:// and tcp://): envelopes round-trip,
+// a wrong protocol version or a skipped sequence number is reported as invalid, deadlines
+// expire, and a peer whose process closes its socket is reported as lost.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <zmq.hpp>
+
+#include "core/error.hpp"
+#include "plumbing/arrays.hpp"
+#include "plumbing/transport.hpp"
+
+namespace cgc::plumbing {
+namespace {
+
+std::string unique_endpoint(const char* kind) {
+  static std::atomic<int> n{0};
+  return std::string(kind) + "cgc-test-" + std::to_string(getpid()) + "-" + std::to_string(n++);
+}
+
+TEST(Transport, EnvelopeRoundTripBothWays) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  ServiceSocket dem(coupler.endpoint(), "dem");
+
+  Envelope hello;
+  hello.mutable_hello()->set_role(cgcosim::wire::ROLE_DEM);
+  hello.mutable_hello()->set_pid(1234);
+  dem.send(hello);
+  Incoming in = coupler.receive(Millis(2000));
+  ASSERT_EQ(in.kind, Incoming::Kind::kMessage) << in.detail;
+  EXPECT_EQ(in.peer, "dem");
+  EXPECT_EQ(in.envelope.hello().pid(), 1234);
+  EXPECT_EQ(in.envelope.sequence(), 1u);
+  EXPECT_EQ(in.envelope.protocol_version(), kProtocolVersion);
+
+  Envelope forces;
+  forces.set_sim_tick(4300);
+  const std::vector<Vec3> f = {{1.0, -2.0, 3.5e-9}, {0.0, 1e300, -0.0}};
+  put(f, forces.mutable_forces()->mutable_force());
+  ASSERT_TRUE(coupler.send("dem", forces));
+  Incoming back = dem.receive(Millis(2000));
+  ASSERT_EQ(back.kind, Incoming::Kind::kMessage) << back.detail;
+  EXPECT_EQ(back.envelope.sim_tick(), 4300);
+  const auto got = get_vec3(back.envelope.forces().force(), 2, "force");
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(got[i][k], f[i][k]);  // bit-exact
+}
+
+TEST(Transport, WrongProtocolVersionIsInvalidAndNamed) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  // A raw DEALER that stamps version 99, as a peer built from another .proto would.
+  zmq::socket_t raw(context(), zmq::socket_type::dealer);
+  raw.set(zmq::sockopt::routing_id, "fluid");
+  raw.connect(coupler.endpoint());
+  Envelope e;
+  e.set_protocol_version(99);
+  e.set_sequence(1);
+  e.mutable_hello()->set_role(cgcosim::wire::ROLE_FLUID);
+  raw.send(zmq::buffer(e.SerializeAsString()));
+  Incoming in = coupler.receive(Millis(2000));
+  ASSERT_EQ(in.kind, Incoming::Kind::kInvalid);
+  EXPECT_EQ(in.peer, "fluid");
+  EXPECT_NE(in.detail.find("protocol version 99"), std::string::npos) << in.detail;
+}
+
+TEST(Transport, SkippedSequenceNumberIsInvalid) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  zmq::socket_t raw(context(), zmq::socket_type::dealer);
+  raw.set(zmq::sockopt::routing_id, "dem");
+  raw.connect(coupler.endpoint());
+  Envelope e;
+  e.set_protocol_version(kProtocolVersion);
+  e.mutable_hello();
+  e.set_sequence(1);
+  raw.send(zmq::buffer(e.SerializeAsString()));
+  e.set_sequence(3);  // 2 went missing
+  raw.send(zmq::buffer(e.SerializeAsString()));
+  EXPECT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kMessage);
+  Incoming in = coupler.receive(Millis(2000));
+  ASSERT_EQ(in.kind, Incoming::Kind::kInvalid);
+  EXPECT_NE(in.detail.find("expected 2"), std::string::npos) << in.detail;
+}
+
+TEST(Transport, GarbageIsInvalidNotACrash) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  zmq::socket_t raw(context(), zmq::socket_type::dealer);
+  raw.set(zmq::sockopt::routing_id, "dem");
+  raw.connect(coupler.endpoint());
+  raw.send(zmq::buffer(std::string("\xff\xff\xff\xff garbage", 13)));
+  EXPECT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kInvalid);
+}
+
+TEST(Transport, ReceiveDeadlineExpires) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(coupler.receive(Millis(150)).kind, Incoming::Kind::kTimeout);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(waited, 0.14);  // it did wait; an upper bound would be a timing assertion
+}
+
+TEST(Transport, ClosedPeerIsReportedLostOverIpc) {
+  // ipc:// (a real socket file), since inproc pipes do not report disconnects.
+  const std::string path = "/tmp/" + unique_endpoint("") + ".sock";
+  CouplerSocket coupler("ipc://" + path);
+  {
+    ServiceSocket dem(coupler.endpoint(), "dem");
+    Envelope hello;
+    hello.mutable_hello();
+    dem.send(hello);
+    ASSERT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kMessage);
+  }  // the service's socket closes, as when its process dies
+  Incoming in = coupler.receive(Millis(5000));
+  EXPECT_EQ(in.kind, Incoming::Kind::kPeerLost);
+  EXPECT_EQ(in.peer, "dem");
+  std::remove(path.c_str());
+}
+
+TEST(Arrays, WrongSizeAndNonFiniteValuesAreRefused) {
+  Doubles d;
+  put(std::vector<double>{1.0, 2.0, 3.0}, &d);
+  EXPECT_THROW(get_vec3(d, 2, "State.position"), RunError);
+  EXPECT_NO_THROW(get_vec3(d, 1, "State.position"));
+  d.Set(1, std::nan(""));
+  try {
+    get_scalars(d, 3, "Exchange.beta");
+    FAIL();
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("Exchange.beta"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cgc::plumbing

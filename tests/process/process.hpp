@@ -1,0 +1,50 @@
+#pragma once
+// Running the real executables from tests: commands under a time limit, background runs
+// of scripts/run, and the run directory's files.
+#include <sys/types.h>
+
+#include <string>
+
+namespace cgc::test {
+
+/// Exit status and combined stdout+stderr of a finished command.
+struct Finished {
+  int status = -1;  ///< exit code; 124 when `timeout` killed it
+  std::string output;
+};
+
+/// Runs `command` through /bin/sh with a wall-clock limit (coreutils timeout).
+Finished run_command(const std::string& command, int limit_seconds = 300);
+
+/// The coupler executable, scripts/run, and a scene, by path.
+std::string coupler_exe();
+std::string run_script();
+std::string scene_path(const std::string& name);
+
+/// A fresh empty directory under the test temp dir.
+std::string fresh_dir(const std::string& name);
+
+/// Reads a whole file ("" when missing).
+std::string read_file(const std::string& path);
+
+/// scripts/run started in the background (its own process group).
+class BackgroundRun {
+ public:
+  BackgroundRun(const std::string& args, const std::string& log_path);
+  ~BackgroundRun();
+  /// Waits up to `seconds` for it to end; returns the exit code, or -1 if still running.
+  int wait(double seconds);
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+/// Waits up to `seconds` until `path` exists and contains `text`.
+bool wait_for_text(const std::string& path, const std::string& text, double seconds);
+
+/// True while process `pid` exists (and is not a zombie we own).
+bool alive(pid_t pid);
+
+}  // namespace cgc::test
