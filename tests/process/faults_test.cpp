@@ -100,3 +100,34 @@ TEST(Handshake, AnotherProtocolVersionIsRefusedWithAnError) {
 
 }  // namespace
 }  // namespace cgc::test
+
+namespace cgc::test {
+namespace {
+
+int free_tcp_port() {
+  zmq::socket_t s(plumbing::context(), zmq::socket_type::router);
+  s.bind("tcp://127.0.0.1:*");
+  const std::string ep = s.get(zmq::sockopt::last_endpoint);
+  return std::atoi(ep.substr(ep.rfind(':') + 1).c_str());
+}
+
+TEST(Transport, ThreeProcessesOverTcpLoopback) {
+  // The same run as over ipc://, with the services given only a tcp:// endpoint, as on
+  // separate machines.
+  const std::string dir = fresh_dir("tcp");
+  const std::string ep = "tcp://127.0.0.1:" + std::to_string(free_tcp_port());
+  const std::string bin = CGC_BINARY_DIR;
+  const Finished f = run_command(
+      "sh -c '" + coupler_exe() + " " + scene_path("falling_particle.yaml") + " --out " + dir +
+          " --endpoint " + ep + " --set run.duration=0.05 & c=$!; " + bin + "/dem_service/dem_service --connect " + ep +
+          " & " + bin + "/fluid_service/fluid_service --connect " + ep + " & wait $c; s=$?; wait; exit $s'",
+      120);
+  EXPECT_EQ(f.status, 0) << f.output;
+  EXPECT_NE(f.output.find("listening on " + ep), std::string::npos) << f.output;
+  const auto time = plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values;
+  ASSERT_FALSE(time.empty());
+  EXPECT_NEAR(time.back(), 0.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace cgc::test
