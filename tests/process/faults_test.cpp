@@ -54,8 +54,11 @@ TEST_P(ServiceFault, RunStopsCleanlyNamingTheService) {
   // The output written so far is readable.
   const auto time = plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values;
   EXPECT_GT(time.size(), 1u);
-  // No orphans.
-  for (pid_t p : {victim, other, coupler}) EXPECT_FALSE(alive(p)) << "pid " << p << " still alive";
+  // No orphans: scripts/run has killed what was left (allow a killed process a moment to go).
+  for (pid_t p : {victim, other, coupler}) {
+    for (int i = 0; i < 40 && alive(p); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_FALSE(alive(p)) << "pid " << p << " still alive";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
