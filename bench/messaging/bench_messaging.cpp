@@ -1,0 +1,107 @@
+// One full coupling exchange over the real transport: the DEM's State out (positions and
+// velocities), Forces back, the fluid's Exchange out and Fields back on a 10 x 30 x 10
+// grid, with Advance messages, encoding, decoding and the receivers' array checks. The
+// services are threads here, but the sockets are real ipc:// or tcp:// loopback sockets.
+//
+//   build/bench/messaging/bench_messaging --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <thread>
+
+#include "core/vec3.hpp"
+#include "plumbing/arrays.hpp"
+#include "plumbing/transport.hpp"
+
+namespace {
+
+using namespace cgc;
+using namespace cgc::plumbing;
+
+constexpr std::size_t kCells = 10 * 30 * 10;
+
+// A service thread: takes data messages, answers each Advance with a prebuilt answer
+// (re-packed from its arrays every time, as a real service does), stops on Shutdown.
+void serve(const std::string& endpoint, const std::string& role, std::size_t particles) {
+  ServiceSocket s(endpoint, role);
+  Envelope hello;
+  hello.mutable_hello();
+  s.send(hello);
+  const std::vector<Vec3> x(particles, Vec3{0.05, 0.1, 0.05}), v(particles, Vec3{0.0, 0.01, 0.0});
+  const std::vector<Vec3> u(kCells, Vec3{0.0, 1.0, 0.0}), dp(kCells, Vec3{0.0, -5000.0, 0.0});
+  const std::vector<double> p(kCells, 100.0);
+  for (;;) {
+    Incoming in = s.receive(Millis(30000));
+    if (in.kind != Incoming::Kind::kMessage || in.envelope.has_shutdown()) return;
+    const Envelope& e = in.envelope;
+    if (e.has_forces()) (void)get_vec3(e.forces().force(), particles, "force");
+    if (e.has_exchange()) (void)get_scalars(e.exchange().porosity(), kCells, "porosity");
+    if (!e.has_advance()) continue;
+    Envelope a;
+    a.set_sim_tick(e.advance().until_tick());
+    if (role == "dem") {
+      put(x, a.mutable_state()->mutable_position());
+      put(v, a.mutable_state()->mutable_velocity());
+    } else {
+      put(u, a.mutable_fields()->mutable_velocity());
+      put(p, a.mutable_fields()->mutable_pressure());
+      put(dp, a.mutable_fields()->mutable_pressure_gradient());
+    }
+    s.send(a);
+  }
+}
+
+Envelope await(CouplerSocket& c) {
+  Incoming in = c.receive(Millis(30000));
+  if (in.kind != Incoming::Kind::kMessage) throw std::runtime_error("bench: no answer");
+  return in.envelope;
+}
+
+void full_exchange(benchmark::State& state, const char* transport) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  static int run = 0;  // a fresh ipc path per run: the previous run's may linger
+  const std::string endpoint = std::string(transport) == "ipc"
+                                   ? "ipc:///tmp/cgc-bench-" + std::to_string(getpid()) + "-" + std::to_string(run++) + ".sock"
+                                   : "tcp://127.0.0.1:*";
+  CouplerSocket coupler(endpoint);
+  std::thread dem(serve, coupler.endpoint(), "dem", n), fluid(serve, coupler.endpoint(), "fluid", n);
+  await(coupler);
+  await(coupler);
+  const std::vector<Vec3> force(n, Vec3{0.0, 1e-4, 0.0}), us(kCells);
+  const std::vector<double> eps(kCells, 0.4), beta(kCells, 3e4);
+  long long tick = 0;
+  for (auto _ : state) {
+    Envelope x;
+    put(eps, x.mutable_exchange()->mutable_porosity());
+    put(us, x.mutable_exchange()->mutable_solid_velocity());
+    put(beta, x.mutable_exchange()->mutable_beta());
+    coupler.send("fluid", x);
+    Envelope a;
+    a.mutable_advance()->set_until_tick(++tick);
+    coupler.send("fluid", a);
+    const Envelope fields = await(coupler);
+    benchmark::DoNotOptimize(get_vec3(fields.fields().velocity(), kCells, "velocity"));
+    Envelope f;
+    put(force, f.mutable_forces()->mutable_force());
+    coupler.send("dem", f);
+    coupler.send("dem", a);
+    const Envelope st = await(coupler);
+    benchmark::DoNotOptimize(get_vec3(st.state().position(), n, "position"));
+    benchmark::DoNotOptimize(get_vec3(st.state().velocity(), n, "velocity"));
+  }
+  state.counters["MB_per_exchange"] = static_cast<double>(coupler.stats().bytes_sent + coupler.stats().bytes_received) /
+                                      static_cast<double>(state.iterations() + 1) / 1e6;
+  Envelope stop;
+  stop.mutable_shutdown();
+  coupler.send("dem", stop);
+  coupler.send("fluid", stop);
+  dem.join();
+  fluid.join();
+}
+
+BENCHMARK_CAPTURE(full_exchange, ipc, "ipc")->Arg(10374)->Arg(35640)->Arg(291914)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(full_exchange, tcp, "tcp")->Arg(10374)->Arg(35640)->Arg(291914)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
