@@ -1,0 +1,116 @@
+#pragma once
+// Particles to grid (DESIGN.md "Porosity mapping to offer"): porosity, solid volume and
+// volume-weighted solid velocity per cell. Built once per grid and parameters; map() runs
+// every coupling step without allocating once the buffers have their size.
+//
+// Schemes (`coupling.porosity_scheme`):
+//   centre   : a particle's volume goes to the cell holding its centre.
+//   divided  : a sphere's volume is split by its overlap with the cells
+//              (sphere_overlap.hpp; weights normalised to sum 1). The part of a sphere
+//              beyond a wall is shared among its in-box cells in proportion to their
+//              overlaps, so no volume leaves the box.
+//   smoothed : `divided`, then a Gaussian of standard deviation smoothing_length / 2
+//              with reflecting walls (smoothing.hpp). Default smoothing_length: 2.5
+//              particle diameters (DESIGN.md: 2 to 3 coarse diameters for grains larger
+//              than about 0.4 cells).
+// In every scheme the mapped solid volume equals the particles' volume to round-off;
+// CellFields::volume_residual says by how much.
+//
+// Porosity floor: eps = max(1 - V_solid / V_cell, porosity_floor). It is a configured
+// limiter, never silent: each cell it acts on is counted (CellFields::floor_hits, and a
+// running total in Mapper::floor_hits_total()), and the first time it acts the Mapper logs
+// a warning. solid_volume stays unlimited.
+//
+// Particles whose centre lies outside the grid box are a RunError naming the particle
+// (check_particles in particles.hpp).
+//
+// The scheme shapes the porosity and the volume-weighted solid velocity. The momentum
+// exchange (beta per cell) is spread with the trilinear interpolation weights instead,
+// whatever the scheme, so that it is exactly consistent with the drag (forces.hpp).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/registry.hpp"
+#include "core/vec3.hpp"
+#include "coupling/chunked_sum.hpp"
+#include "coupling/particles.hpp"
+#include "coupling/smoothing.hpp"
+
+namespace cgc::coupling {
+
+/// The porosity schemes.
+enum class PorosityScheme { kCentre, kDivided, kSmoothed };
+
+/// The porosity schemes by scene name: centre, divided, smoothed.
+const Registry<PorosityScheme>& porosity_schemes();
+
+/// Mapping parameters from the scene.
+struct MappingParams {
+  std::string scheme = "divided";  ///< centre | divided | smoothed (`coupling.porosity_scheme`)
+  /// Smoothing length l [m] of `smoothed` (Gaussian sigma = l / 2); <= 0 picks the
+  /// default 2.5 x the largest particle diameter (`coupling.smoothing_length`).
+  double smoothing_length = 0.0;
+  /// Lower bound on the porosity handed to the gas, in (0, 1) [-] (`coupling.porosity_floor`).
+  double porosity_floor = 0.1;
+};
+
+/// What the mapping produces per cell (cell index as Grid::index).
+struct CellFields {
+  std::vector<double> porosity;      ///< eps, after the floor [-]
+  std::vector<double> solid_volume;  ///< solid volume in the cell, not limited [m^3]
+  std::vector<Vec3> solid_velocity;  ///< volume-weighted mean particle velocity; 0 where empty [m/s]
+  std::size_t floor_hits = 0;        ///< cells where the floor acted in this call
+  double min_raw_porosity = 1.0;     ///< smallest porosity before the floor [-]
+  double particle_volume = 0.0;      ///< sum of the particles' volumes 4/3 pi r^3 [m^3]
+  double volume_residual = 0.0;      ///< |sum solid_volume - particle_volume| / particle_volume [-]
+};
+
+/// The scheme DESIGN.md recommends for grains of diameter `diameter` [m] on `grid`:
+/// "smoothed" when the grain is larger than 0.4 of the smallest cell size, else "centre".
+std::string recommended_scheme(const Grid& grid, double diameter);
+
+/// Particles-to-grid mapping for one grid and one set of parameters.
+class Mapper {
+ public:
+  /// Validates `params` (InputError naming `coupling.porosity_scheme`,
+  /// `coupling.porosity_floor` or `coupling.smoothing_length`) and precomputes the
+  /// smoothing kernels. `max_diameter` [m] (the largest simulated particle diameter)
+  /// sets the default smoothing length.
+  Mapper(const Grid& grid, const MappingParams& params, double max_diameter = 0.0);
+
+  /// Maps the particles; returns fields owned by the Mapper (valid until the next call).
+  const CellFields& map(const ParticleSet& particles);
+
+  /// Cells the floor has acted on over all calls so far.
+  std::size_t floor_hits_total() const { return floor_hits_total_; }
+  /// The scheme in use.
+  PorosityScheme scheme() const { return scheme_; }
+  /// Smoothing standard deviation in use [m] (0 unless `smoothed`).
+  double smoothing_sigma() const { return smoother_.sigma(); }
+  /// The porosity floor [-].
+  double porosity_floor() const { return floor_; }
+  /// The grid.
+  const Grid& grid() const { return grid_; }
+
+ private:
+  struct Scratch {
+    std::vector<double> xf, yf, zf, vol;
+  };
+  void add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Scratch& s) const;
+
+  Grid grid_;
+  PorosityScheme scheme_;
+  double floor_;
+  Smoother smoother_;
+  ChunkedSum sum_;
+  std::vector<Scratch> scratch_;  ///< one per chunk
+  std::vector<double> packed_;    ///< cells x 4: volume, volume x velocity
+  std::vector<double> work_;
+  std::vector<double> chunk_volume_;
+  CellFields fields_;
+  std::size_t floor_hits_total_ = 0;
+};
+
+}  // namespace cgc::coupling
