@@ -211,7 +211,10 @@ void Orchestrator::send_setup() {
   const Envelope st = await(dem_, Envelope::kState, 0);
   take_state(st.state(), true);
   volume_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) volume_[i] = 4.0 / 3.0 * std::numbers::pi * std::pow(radius_[i], 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    volume_[i] = 4.0 / 3.0 * std::numbers::pi * std::pow(radius_[i], 3);
+    total_mass_ += scene_.particles[i].density * volume_[i];
+  }
   const std::size_t cells = static_cast<std::size_t>(scene_.fluid.cells[0]) * scene_.fluid.cells[1] * scene_.fluid.cells[2];
   porosity_.assign(cells, 1.0);
   if (fluid_.needed) {
@@ -235,6 +238,7 @@ void Orchestrator::take_state(const wire::State& s, bool with_radii) {
   last_state_.set_mean_contacts(s.mean_contacts());
   last_state_.set_bed_height(s.bed_height());
   last_state_.set_steps_done(s.steps_done());
+  last_state_.set_bulk_packing_fraction(s.bulk_packing_fraction());
 }
 
 void Orchestrator::take_fields(const wire::Fields& f) {
@@ -271,6 +275,44 @@ void Orchestrator::compute_fluid_forces() {
   }
 }
 
+double Orchestrator::plane_pressure(double y) const {
+  const auto& c = scene_.fluid.cells;
+  const double hy = (scene_.box_hi.y - scene_.box_lo.y) / c[1];
+  const double f = std::clamp((y - scene_.box_lo.y) / hy - 0.5, 0.0, static_cast<double>(c[1] - 1));
+  const int j0 = std::min(static_cast<int>(f), c[1] - 1), j1 = std::min(j0 + 1, c[1] - 1);
+  const double w = f - j0;
+  double sum = 0.0;
+  for (int k = 0; k < c[2]; ++k)
+    for (int i = 0; i < c[0]; ++i) {
+      const std::size_t a = static_cast<std::size_t>(i) + c[0] * (static_cast<std::size_t>(j0) + c[1] * static_cast<std::size_t>(k));
+      const std::size_t b = static_cast<std::size_t>(i) + c[0] * (static_cast<std::size_t>(j1) + c[1] * static_cast<std::size_t>(k));
+      sum += (1.0 - w) * pressure_[a] + w * pressure_[b];
+    }
+  return sum / (static_cast<double>(c[0]) * c[2]);
+}
+
+double Orchestrator::rms_speed() const {
+  return total_mass_ > 0.0 ? std::sqrt(2.0 * last_state_.kinetic_energy() / total_mass_) : 0.0;
+}
+
+void Orchestrator::write_bed() const {
+  // The particles as they are now, in the layout particles.file reads.
+  plumbing::RunFile bed(out_dir_ + "/bed.h5");
+  bed.set_attribute("scene", scene_.text);
+  bed.set_attribute("time", time_.seconds(tick_));
+  const std::uint64_t n = position_.size();
+  std::vector<double> d_fine(n), rho(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    d_fine[i] = grain_[i].d_fine;
+    rho[i] = scene_.particles[i].density;
+  }
+  bed.write("/particles/position", &position_.data()->x, {n, 3});
+  bed.write("/particles/velocity", &velocity_.data()->x, {n, 3});
+  bed.write("/particles/radius", radius_.data(), {n});
+  bed.write("/particles/fine_diameter", d_fine.data(), {n});
+  bed.write("/particles/density", rho.data(), {n});
+}
+
 void Orchestrator::coupling_step() {
   const Tick next = tick_ + time_.ticks_per_coupling;
   if (fluid_.needed) {
@@ -290,13 +332,15 @@ void Orchestrator::coupling_step() {
     const Envelope f = await(fluid_, Envelope::kFields, next);
     take_fields(f.fields());
   }
-  const auto t0 = Clock::now();
-  compute_fluid_forces();
-  Envelope fe;
-  fe.set_sim_tick(tick_);
-  plumbing::put(force_, fe.mutable_forces()->mutable_force());
-  coupler_seconds_ += seconds_between(t0, Clock::now());
-  send(dem_, fe);
+  if (fluid_.needed) {  // a DEM-only run has no fluid force to send
+    const auto t0 = Clock::now();
+    compute_fluid_forces();
+    Envelope fe;
+    fe.set_sim_tick(tick_);
+    plumbing::put(force_, fe.mutable_forces()->mutable_force());
+    coupler_seconds_ += seconds_between(t0, Clock::now());
+    send(dem_, fe);
+  }
   Envelope a;
   a.set_sim_tick(tick_);
   a.mutable_advance()->set_until_tick(next);
@@ -314,7 +358,17 @@ void Orchestrator::record_series() {
   out_->append("max_overlap_ratio", last_state_.max_overlap_ratio());
   out_->append("mean_contacts", last_state_.mean_contacts());
   out_->append("bed_height", last_state_.bed_height());
-  if (fluid_.needed) out_->append("pressure_iterations", static_cast<double>(fluid_iterations_));
+  out_->append("bulk_packing_fraction", last_state_.bulk_packing_fraction());
+  if (fluid_.needed) {
+    out_->append("pressure_iterations", static_cast<double>(fluid_iterations_));
+    // The bed pressure gradient between the two probes, positive when pressure falls
+    // upwards (as the Ergun equation gives it).
+    const double g = -(plane_pressure(scene_.measure.probe_high) - plane_pressure(scene_.measure.probe_low)) /
+                     (scene_.measure.probe_high - scene_.measure.probe_low);
+    out_->append("bed_pressure_gradient", g);
+    dpdy_.push_back(g);
+    dpdy_time_.push_back(time_.seconds(tick_));
+  }
   for (long long id : scene_.output.track) {
     const std::string base = "particle_" + std::to_string(id);
     out_->append(base + "/position", position_[static_cast<std::size_t>(id)]);
@@ -379,6 +433,26 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
   j.object("gas").set("density", gas_.density).set("viscosity", gas_.viscosity);
   j.set("gravity", std::vector<double>{scene_.dem.gravity.x, scene_.dem.gravity.y, scene_.dem.gravity.z});
   j.set("particle_steps_per_second", wall > 0 ? static_cast<double>(tick_) * static_cast<double>(position_.size()) / wall : 0.0);
+  j.set("bed_height", last_state_.bed_height());
+  j.set("bulk_packing_fraction", last_state_.bulk_packing_fraction());
+  j.set("mean_contacts", last_state_.mean_contacts());
+  j.set("max_overlap_ratio", last_state_.max_overlap_ratio());
+  j.set("rms_speed", rms_speed());
+  if (scene_.run.settle_speed > 0.0) j.set("settled", settled_);
+  if (!dpdy_.empty()) {
+    // Mean and standard deviation over the second half of the run (PAPER.md: time mean
+    // with one standard deviation).
+    const double half = 0.5 * time_.seconds(tick_);
+    double sum = 0.0, sum2 = 0.0;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < dpdy_.size(); ++k)
+      if (dpdy_time_[k] >= half) { sum += dpdy_[k]; ++count; }
+    const double mean = count ? sum / static_cast<double>(count) : 0.0;
+    for (std::size_t k = 0; k < dpdy_.size(); ++k)
+      if (dpdy_time_[k] >= half) sum2 += (dpdy_[k] - mean) * (dpdy_[k] - mean);
+    j.set("dpdy_mean", mean);
+    j.set("dpdy_std", count > 1 ? std::sqrt(sum2 / static_cast<double>(count - 1)) : 0.0);
+  }
   plumbing::Json& share = j.object("wall_share");
   if (wall > 0) {
     share.set("dem", dem_.compute_seconds / wall);
@@ -430,9 +504,17 @@ int Orchestrator::run() {
     while (tick_ < end_tick_) {
       coupling_step();
       record_series();
-      if (tick_ % ticks_per_frame_ == 0 || tick_ == end_tick_) write_frame();
+      settled_ = scene_.run.settle_speed > 0.0 && time_.seconds(tick_) >= scene_.run.settle_min_time &&
+                 rms_speed() < scene_.run.settle_speed;
+      if (tick_ % ticks_per_frame_ == 0 || tick_ == end_tick_ || settled_) write_frame();
       print_progress(false);
+      if (settled_) {
+        log::info("settled at t = ", time_.seconds(tick_), " s: rms speed ", rms_speed(), " m/s < ",
+                  scene_.run.settle_speed, " m/s (run.settle_speed)");
+        break;
+      }
     }
+    write_bed();
     print_progress(true);
     stop_services("run complete");
   } catch (const InputError& e) {

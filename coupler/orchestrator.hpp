@@ -50,6 +50,11 @@ class Orchestrator {
   void compute_fluid_forces();
   void record_series();
   void write_frame();
+  void write_bed() const;
+  /// Mean modified pressure over the horizontal plane at height `y` [Pa] (linear between
+  /// the two layers of cell centres around it).
+  double plane_pressure(double y) const;
+  double rms_speed() const;
   void print_progress(bool final);
   void write_summary(const std::string& status, const std::string& error);
   void stop_services(const std::string& reason);
@@ -93,6 +98,10 @@ class Orchestrator {
   Clock::time_point start_, last_progress_;
   double coupler_seconds_ = 0.0, output_seconds_ = 0.0;
   std::size_t coupling_steps_ = 0;
+  double total_mass_ = 0.0;
+  bool settled_ = false;
+  std::vector<double> dpdy_;  ///< bed pressure gradient per coupling step [Pa/m]
+  std::vector<double> dpdy_time_;
 };
 
 }  // namespace cgc::coupler

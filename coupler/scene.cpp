@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/lattice.hpp"
 #include "core/spring_dashpot.hpp"
 #include "coupling/drag.hpp"
+#include "plumbing/h5.hpp"
 
 namespace cgc::coupler {
 namespace {
@@ -40,6 +42,51 @@ std::array<int, 3> cell_counts(SceneReader& r) {
       throw InputError("fluid.cells[" + std::to_string(k) + "]", "expected a whole number of cells");
     out[k] = static_cast<int>(c[k]);
   }
+  return out;
+}
+
+/// particles.fill: N particles on a regular lattice in a region (PAPER.md §4: created on
+/// a grid at the top of the box, then they fall), in lattice order.
+void read_fill(SceneReader& r, Scene& s) {
+  if (!r.has("particles.fill") && !r.describing()) return;
+  const double d = r.number({"particles.fill.diameter", std::nullopt, 0.0, 10.0, true, "m", "simulated diameter d_c"});
+  const double df = r.number({"particles.fill.fine_diameter", d, 0.0, 10.0, true, "m",
+                              "diameter d_f each particle stands for (coarse grain; default: diameter)"});
+  const double rho = r.number({"particles.fill.density", 1000.0, 0.0, 1e5, true, "kg/m^3", "particle density"});
+  LatticeSpec spec;
+  spec.count = static_cast<std::size_t>(r.integer({"particles.fill.count", std::nullopt, 1, 100'000'000, "number of particles"}));
+  spec.lo = r.vec3({"particles.fill.region.lo", s.box_lo, -1e6, 1e6, "m", "lower corner of the lattice region (default: the box)"});
+  spec.hi = r.vec3({"particles.fill.region.hi", s.box_hi, -1e6, 1e6, "m", "upper corner of the lattice region (default: the box)"});
+  spec.spacing = r.number({"particles.fill.spacing", 1.1 * d, 0.0, 10.0, true, "m",
+                           "lattice spacing (default 1.1 diameters); at least diameter + 2 jitter"});
+  spec.jitter = r.number({"particles.fill.jitter", 0.02 * d, 0.0, 10.0, false, "m",
+                          "largest random shift per axis, so the bed does not crystallise"});
+  spec.seed = static_cast<std::uint64_t>(r.integer({"particles.fill.seed", 1, 0, 1LL << 53, "seed of the jitter"}));
+  spec.fill = LatticeFill::kTopDown;  // the highest layers: particles start near the top
+  const Vec3 v = r.vec3({"particles.fill.velocity", Vec3{}, -1e3, 1e3, "m/s", "initial velocity"});
+  if (r.describing()) return;
+  if (df > d * (1.0 + 1e-12)) throw InputError("particles.fill.fine_diameter", "must not exceed particles.fill.diameter");
+  if (spec.spacing < d + 2.0 * spec.jitter)
+    throw InputError("particles.fill.spacing", "must be at least diameter + 2 jitter so particles start apart");
+  for (const Vec3& x : lattice_positions(spec, "particles.fill"))
+    s.particles.push_back({d, df, rho, x, v});
+}
+
+/// Reads a saved bed (bed.h5, written at the end of every run).
+std::vector<ParticleSpec> read_bed(const std::string& path) {
+  const auto x = plumbing::read_dataset(path, "/particles/position", "particles.file");
+  const auto v = plumbing::read_dataset(path, "/particles/velocity", "particles.file");
+  const auto r = plumbing::read_dataset(path, "/particles/radius", "particles.file");
+  const auto df = plumbing::read_dataset(path, "/particles/fine_diameter", "particles.file");
+  const auto rho = plumbing::read_dataset(path, "/particles/density", "particles.file");
+  const std::size_t n = r.values.size();
+  if (x.values.size() != 3 * n || v.values.size() != 3 * n || df.values.size() != n || rho.values.size() != n)
+    throw InputError("particles.file", "'" + path + "': particle arrays of different lengths");
+  std::vector<ParticleSpec> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = {2.0 * r.values[i], df.values[i], rho.values[i],
+              {x.values[3 * i], x.values[3 * i + 1], x.values[3 * i + 2]},
+              {v.values[3 * i], v.values[3 * i + 1], v.values[3 * i + 2]}};
   return out;
 }
 
@@ -81,7 +128,7 @@ Scene read(SceneReader& r) {
   for (int f = 0; f < 6; ++f) s.dem.walls[f] = r.boolean({faces[f], true, "a planar wall on this box face"});
   s.dem.threads = static_cast<int>(r.integer({"dem.threads", 0, 0, 1024, "OpenMP threads of the DEM service (0: its default)"}));
 
-  r.records("particles.list", 1, "particles placed one by one", [&](SceneReader& p, std::size_t i) {
+  r.records("particles.list", 0, "particles placed one by one", [&](SceneReader& p, std::size_t i) {
     ParticleSpec ps;
     ps.diameter = p.number({"diameter", std::nullopt, 0.0, 10.0, true, "m", "simulated diameter d_c"});
     ps.fine_diameter = p.number({"fine_diameter", ps.diameter, 0.0, 10.0, true, "m",
@@ -93,11 +140,30 @@ Scene read(SceneReader& r) {
     if (p.describing()) return;
     if (ps.fine_diameter > ps.diameter * (1.0 + 1e-12))
       throw InputError(at + ".fine_diameter", "must not exceed diameter (" + YAML::Node(ps.diameter).as<std::string>() + " m)");
-    for (int k = 0; k < 3; ++k)
-      if (ps.position[k] - 0.5 * ps.diameter < s.box_lo[k] || ps.position[k] + 0.5 * ps.diameter > s.box_hi[k])
-        throw InputError(at + ".position", "the particle does not fit inside box.lo .. box.hi");
     s.particles.push_back(ps);
   });
+
+  read_fill(r, s);
+  s.particles_file = r.text({"particles.file", "", {}, "a saved bed (bed.h5 of an earlier run) to start from, instead of list and fill"});
+  if (!r.describing()) {
+    if (!s.particles_file.empty()) {
+      if (!s.particles.empty())
+        throw InputError("particles.file", "give either a saved bed or particles.list / particles.fill, not both");
+      s.particles = read_bed(s.particles_file);
+    }
+    if (s.particles.empty())
+      throw InputError("particles", "no particles: give particles.list, particles.fill or particles.file");
+    const std::size_t listed = s.particles_file.empty() ? r.count("particles.list") : 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      const ParticleSpec& ps = s.particles[i];
+      for (int k = 0; k < 3; ++k)
+        if (ps.position[k] - 0.5 * ps.diameter < s.box_lo[k] || ps.position[k] + 0.5 * ps.diameter > s.box_hi[k])
+          throw InputError(!s.particles_file.empty() ? "particles.file"
+                           : i < listed ? "particles.list[" + std::to_string(i) + "].position"
+                                        : "particles.fill.region",
+                           "particle " + std::to_string(i) + " does not fit inside box.lo .. box.hi");
+    }
+  }
 
   s.coupling.interval = r.number({"coupling.interval", 1e-3, 0.0, 1.0, true, "s",
                                   "coupling step = fluid step; a whole number of DEM steps"});
@@ -109,6 +175,18 @@ Scene read(SceneReader& r) {
                                  "longest wait for a service's answer before the run stops"});
   s.run.connect_timeout = r.number({"run.connect_timeout", 30.0, 0.0, 1e5, true, "s",
                                     "longest wait for the services to connect"});
+
+  s.run.settle_speed = r.number({"run.settle_speed", 0.0, 0.0, 1e3, false, "m/s",
+                                 "stop once the rms particle speed sqrt(2 KE / M) is below this; 0: run the whole duration"});
+  s.run.settle_min_time = r.number({"run.settle_min_time", 0.0, 0.0, 1e6, false, "s",
+                                    "do not stop for settling before this time"});
+
+  s.measure.probe_low = r.number({"measure.probe_low", 0.02, -1e6, 1e6, false, "m",
+                                  "height of the lower pressure probe of the bed pressure gradient"});
+  s.measure.probe_high = r.number({"measure.probe_high", 0.12, -1e6, 1e6, false, "m",
+                                   "height of the upper pressure probe"});
+  if (!r.describing() && !(s.measure.probe_high > s.measure.probe_low))
+    throw InputError("measure.probe_high", "must be above measure.probe_low");
 
   s.output.frame_interval = r.number({"output.frame_interval", 0.1, 0.0, 1e6, true, "s",
                                       "simulated time between frames in run.h5"});

@@ -52,7 +52,9 @@ struct Scene {
     int threads = 0;
   } dem;
 
+  /// The initial particles: the explicit list, then the lattice fill, or a saved bed.
   std::vector<ParticleSpec> particles;
+  std::string particles_file;        ///< the saved bed they were read from ("" if none)
 
   struct Coupling {
     double interval = 1e-3;          ///< coupling step = fluid step [s]
@@ -63,7 +65,14 @@ struct Scene {
     double duration = 1.0;           ///< simulated time [s]
     double step_timeout = 120.0;     ///< longest wait for one answer [s]
     double connect_timeout = 30.0;   ///< longest wait for services to say Hello [s]
+    double settle_speed = 0.0;       ///< stop once the rms particle speed is below [m/s]; 0: never
+    double settle_min_time = 0.0;    ///< ... but not before this time [s]
   } run;
+
+  struct Measure {
+    /// Heights of the two pressure probes for the bed pressure gradient [m] (fluid runs).
+    double probe_low = 0.02, probe_high = 0.12;
+  } measure;
 
   struct Output {
     double frame_interval = 0.1;     ///< [s]

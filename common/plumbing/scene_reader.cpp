@@ -120,6 +120,11 @@ bool SceneReader::has(const std::string& key) const {
   return n && !n.IsNull();
 }
 
+std::size_t SceneReader::count(const std::string& key) const {
+  const YAML::Node n = find(key);
+  return n && n.IsSequence() ? n.size() : 0;
+}
+
 double SceneReader::number(const NumberSpec& s) {
   declare(s.key, "number", s.def ? fmt(*s.def) : "required", range_text(s.min, s.max, s.min_open),
           s.unit, s.doc);

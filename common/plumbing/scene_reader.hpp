@@ -94,6 +94,9 @@ class SceneReader {
   /// True when only collecting declarations: skip checks between values.
   bool describing() const { return describe_; }
 
+  /// Number of entries of the list at `key` (0 when absent or not a list).
+  std::size_t count(const std::string& key) const;
+
   /// True when `key` is present (a section or a value).
   bool has(const std::string& key) const;
 
