@@ -215,11 +215,28 @@ void Orchestrator::send_setup() {
     volume_[i] = 4.0 / 3.0 * std::numbers::pi * std::pow(radius_[i], 3);
     total_mass_ += scene_.particles[i].density * volume_[i];
   }
-  const std::size_t cells = static_cast<std::size_t>(scene_.fluid.cells[0]) * scene_.fluid.cells[1] * scene_.fluid.cells[2];
+  grid_ = Grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2], scene_.box_lo, scene_.box_hi};
+  const std::size_t cells = grid_.cells();
   porosity_.assign(cells, 1.0);
+  fine_diameter_.resize(n);
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    fine_diameter_[i] = grain_[i].d_fine;
+    d_max = std::max(d_max, 2.0 * radius_[i]);
+  }
+  if (fluid_.needed) {
+    porosity_scheme_ = scene_.coupling.porosity_scheme == "auto" ? coupling::recommended_scheme(grid_, d_max)
+                                                                 : scene_.coupling.porosity_scheme;
+    mapper_ = std::make_unique<coupling::Mapper>(
+        grid_, coupling::MappingParams{porosity_scheme_, scene_.coupling.smoothing_length, scene_.coupling.porosity_floor},
+        d_max);
+    force_model_ = std::make_unique<coupling::ForceModel>(grid_, drag_, gas_, scene_.dem.gravity);
+    log::info("porosity mapping '", porosity_scheme_, "', drag law '", scene_.coupling.drag_law, "'");
+  }
   if (fluid_.needed) {
     const Envelope fl = await(fluid_, Envelope::kFields, 0);
     take_fields(fl.fields());
+    map_particles();  // the porosity of frame 0
   } else {
     gas_velocity_.assign(cells, Vec3{});
     pressure_.assign(cells, 0.0);
@@ -251,28 +268,19 @@ void Orchestrator::take_fields(const wire::Fields& f) {
   fluid_residual_ = f.residual();
 }
 
-// Fluid force on every particle from the current gas fields: drag with the scene's law
-// at the fine diameter, scaled by the coarse-grain factor (coarse_grain.hpp), plus the
-// pressure-gradient force -V_p grad p of the modified pressure and the hydrostatic
-// buoyancy -rho_g V_p g that the modified pressure leaves out.
-void Orchestrator::compute_fluid_forces() {
-  const std::size_t n = position_.size();
-  force_.assign(n, Vec3{});
-  if (!fluid_.needed) return;
-  const Vec3 lo = scene_.box_lo, hi = scene_.box_hi;
-  const auto& c = scene_.fluid.cells;
-  for (std::size_t i = 0; i < n; ++i) {
-    // The gas of the cell holding the particle centre (clamped to the grid).
-    int idx[3];
-    for (int k = 0; k < 3; ++k) {
-      const double f = (position_[i][k] - lo[k]) / (hi[k] - lo[k]) * c[k];
-      idx[k] = std::clamp(static_cast<int>(std::floor(f)), 0, c[k] - 1);
-    }
-    const std::size_t cell = static_cast<std::size_t>(idx[0]) + c[0] * (static_cast<std::size_t>(idx[1]) + c[1] * static_cast<std::size_t>(idx[2]));
-    const Vec3 slip = gas_velocity_[cell] - velocity_[i];
-    const double beta = coupling::coarse_beta(drag_, grain_[i], porosity_[cell], norm(slip), gas_);
-    force_[i] = beta * slip - volume_[i] * pressure_gradient_[cell] - gas_.density * volume_[i] * scene_.dem.gravity;
-  }
+coupling::ParticleSet Orchestrator::particle_set() const {
+  return {position_, velocity_, radius_, fine_diameter_};
+}
+
+// DESIGN.md step 2: porosity and the exchange for the gas, from the particles at tick_ and
+// the gas velocity the gas has now (the gas treats it implicitly over the next step).
+void Orchestrator::map_particles() {
+  const coupling::ParticleSet ps = particle_set();
+  const coupling::CellFields& cells = mapper_->map(ps);
+  porosity_ = cells.porosity;
+  force_model_->exchange(ps, cells, gas_velocity_);
+  worst_volume_residual_ = std::max(worst_volume_residual_, cells.volume_residual);
+  min_porosity_ = std::min(min_porosity_, cells.min_raw_porosity);
 }
 
 double Orchestrator::plane_pressure(double y) const {
@@ -318,12 +326,16 @@ void Orchestrator::coupling_step() {
   if (fluid_.needed) {
     // Serial staggered scheme (DESIGN.md): the gas advances first on the solid phase at
     // tick_, then the particles advance under the new gas fields.
+    const auto t0 = Clock::now();
+    map_particles();
     Envelope x;
     x.set_sim_tick(tick_);
     wire::Exchange* ex = x.mutable_exchange();
+    const coupling::Exchange& exchange = force_model_->last_exchange();
     plumbing::put(porosity_, ex->mutable_porosity());
-    plumbing::put(std::vector<Vec3>(porosity_.size()), ex->mutable_solid_velocity());
-    plumbing::put(std::vector<double>(porosity_.size(), 0.0), ex->mutable_beta());
+    plumbing::put(exchange.solid_velocity, ex->mutable_solid_velocity());  // beta-weighted (forces.hpp)
+    plumbing::put(exchange.beta, ex->mutable_beta());
+    coupler_seconds_ += seconds_between(t0, Clock::now());
     send(fluid_, x);
     Envelope a;
     a.set_sim_tick(tick_);
@@ -333,8 +345,13 @@ void Orchestrator::coupling_step() {
     take_fields(f.fields());
   }
   if (fluid_.needed) {  // a DEM-only run has no fluid force to send
+    // DESIGN.md step 4: drag with the beta_i the gas felt and the new gas velocity, so
+    // that the particles get exactly minus what the gas got.
     const auto t0 = Clock::now();
-    compute_fluid_forces();
+    const coupling::ParticleForces& pf =
+        force_model_->forces(particle_set(), {gas_velocity_, pressure_gradient_}, coupling::DragUpdate::kFrozen);
+    force_ = pf.total;
+    worst_momentum_residual_ = std::max(worst_momentum_residual_, force_model_->conservation().momentum_residual);
     Envelope fe;
     fe.set_sim_tick(tick_);
     plumbing::put(force_, fe.mutable_forces()->mutable_force());
@@ -439,6 +456,14 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
   j.set("max_overlap_ratio", last_state_.max_overlap_ratio());
   j.set("rms_speed", rms_speed());
   if (scene_.run.settle_speed > 0.0) j.set("settled", settled_);
+  if (fluid_.needed) {
+    plumbing::Json& c = j.object("coupling");
+    c.set("porosity_scheme", porosity_scheme_);
+    c.set("porosity_floor_hits", mapper_ ? mapper_->floor_hits_total() : std::size_t{0});
+    c.set("min_porosity_before_floor", min_porosity_);
+    c.set("worst_momentum_residual", worst_momentum_residual_);
+    c.set("worst_solid_volume_residual", worst_volume_residual_);
+  }
   if (!dpdy_.empty()) {
     // Mean and standard deviation over the second half of the run (PAPER.md: time mean
     // with one standard deviation).

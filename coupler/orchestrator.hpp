@@ -11,6 +11,8 @@
 #include "core/ticks.hpp"
 #include "core/vec3.hpp"
 #include "coupling/coarse_grain.hpp"
+#include "coupling/forces.hpp"
+#include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
 #include "plumbing/json.hpp"
 #include "plumbing/transport.hpp"
@@ -47,7 +49,6 @@ class Orchestrator {
   void handshake();
   void send_setup();
   void coupling_step();
-  void compute_fluid_forces();
   void record_series();
   void write_frame();
   void write_bed() const;
@@ -85,6 +86,15 @@ class Orchestrator {
   std::vector<Vec3> position_, velocity_, force_;
   std::vector<double> radius_, volume_;
   std::vector<coupling::CoarseGrain> grain_;
+  std::vector<double> fine_diameter_;
+  Grid grid_;
+  std::unique_ptr<coupling::Mapper> mapper_;
+  std::unique_ptr<coupling::ForceModel> force_model_;
+  std::string porosity_scheme_;
+  double worst_momentum_residual_ = 0.0, worst_volume_residual_ = 0.0, min_porosity_ = 1.0;
+  coupling::ParticleSet particle_set() const;
+  /// Maps the particles to the grid and builds the exchange from the current gas.
+  void map_particles();
   std::vector<Vec3> gas_velocity_, pressure_gradient_;
   std::vector<double> pressure_, porosity_;
   cgcosim::wire::State last_state_;

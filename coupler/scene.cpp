@@ -11,6 +11,7 @@
 #include "core/lattice.hpp"
 #include "core/spring_dashpot.hpp"
 #include "coupling/drag.hpp"
+#include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
 
 namespace cgc::coupler {
@@ -169,6 +170,14 @@ Scene read(SceneReader& r) {
                                   "coupling step = fluid step; a whole number of DEM steps"});
   s.coupling.drag_law = r.text({"coupling.drag_law", "single_sphere_dalla_valle",
                                 coupling::drag_laws().names(), "drag law"});
+  std::vector<std::string> schemes = coupling::porosity_schemes().names();
+  schemes.insert(schemes.begin(), "auto");
+  s.coupling.porosity_scheme = r.text({"coupling.porosity_scheme", "auto", schemes,
+                                       "particles to porosity; auto: smoothed for grains above 0.4 cells, else centre"});
+  s.coupling.smoothing_length = r.number({"coupling.smoothing_length", 0.0, 0.0, 1e3, false, "m",
+                                          "kernel length of the smoothed scheme; 0: 2.5 particle diameters"});
+  s.coupling.porosity_floor = r.number({"coupling.porosity_floor", 0.1, 0.0, 1.0, true, "",
+                                        "lower bound of the mapped porosity; every cell it acts on is counted"});
 
   s.run.duration = r.number({"run.duration", std::nullopt, 0.0, 1e6, true, "s", "simulated time"});
   s.run.step_timeout = r.number({"run.step_timeout", 120.0, 0.0, 1e5, true, "s",
