@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "orchestrator.hpp"
+#include "plumbing/transport.hpp"
 #include "scene.hpp"
 
 namespace {
@@ -68,6 +69,7 @@ void make_dirs(const std::string& path) {
 
 int main(int argc, char** argv) {
   cgc::log::init("coupler");
+  cgc::plumbing::keep_large_blocks_in_heap();
   try {
     const Options o = parse(argc, argv);
     cgc::log::init("coupler", o.level);

@@ -53,7 +53,8 @@ void serve(const std::string& endpoint, const std::string& role, std::size_t par
 
 Envelope await(CouplerSocket& c) {
   Incoming in = c.receive(Millis(30000));
-  if (in.kind != Incoming::Kind::kMessage) throw std::runtime_error("bench: no answer");
+  if (in.kind != Incoming::Kind::kMessage)
+    throw std::runtime_error("bench: no answer (" + std::to_string(static_cast<int>(in.kind)) + " " + in.detail + ")");
   return in.envelope;
 }
 
@@ -104,4 +105,29 @@ BENCHMARK_CAPTURE(full_exchange, tcp, "tcp")->Arg(10374)->Arg(35640)->Arg(291914
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // As every cgcosim process does; CGC_DEFAULT_HEAP=1 measures without it.
+  if (getenv("CGC_DEFAULT_HEAP") == nullptr) keep_large_blocks_in_heap();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+}
+
+namespace {
+// The coupler's share without sockets: pack, serialise, parse and unpack one State.
+void state_codec(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const std::vector<Vec3> x(n, Vec3{0.05, 0.1, 0.05});
+  for (auto _ : state) {
+    Envelope e;
+    put(x, e.mutable_state()->mutable_position());
+    put(x, e.mutable_state()->mutable_velocity());
+    std::string bytes = e.SerializeAsString();
+    Envelope back;
+    back.ParseFromString(bytes);
+    benchmark::DoNotOptimize(get_vec3(back.state().position(), n, "position"));
+    benchmark::DoNotOptimize(get_vec3(back.state().velocity(), n, "velocity"));
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(n) * 48);
+}
+BENCHMARK(state_codec)->Arg(10374)->Arg(291914)->Unit(benchmark::kMillisecond);
+}  // namespace

@@ -77,6 +77,7 @@ void send_error(ServiceSocket& socket, wire::Role role, const std::string& messa
 int run_service(int argc, char** argv, ServiceHandler& handler) {
   const std::string role = role_name(handler.role());
   log::init(role);
+  keep_large_blocks_in_heap();
   Options opt;
   try {
     opt = parse(argc, argv, handler.program());

@@ -1,5 +1,7 @@
 #include "plumbing/transport.hpp"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -85,6 +87,11 @@ void decode(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& i
 
 }  // namespace
 
+void keep_large_blocks_in_heap() {
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);  // allocate up to 512 MiB from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and keep up to 1 GiB of free heap
+}
+
 zmq::context_t& context() {
   static zmq::context_t ctx(1);
   return ctx;
@@ -111,7 +118,18 @@ CouplerSocket::CouplerSocket(const std::string& endpoint, const LinkOptions& opt
   endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
 }
 
-CouplerSocket::~CouplerSocket() = default;
+namespace {
+/// Stops the monitor before either socket closes. Otherwise a closing socket's last
+/// events go to a monitor pipe nobody reads, and libzmq's I/O thread blocks on it for
+/// good, taking every other socket of the context with it (seen in bench_messaging).
+void close_monitored(std::unique_ptr<zmq::socket_t>& socket, std::unique_ptr<zmq::socket_t>& monitor) {
+  if (socket) zmq_socket_monitor(socket->handle(), nullptr, 0);
+  monitor.reset();
+  socket.reset();
+}
+}  // namespace
+
+CouplerSocket::~CouplerSocket() { close_monitored(socket_, monitor_); }
 
 bool CouplerSocket::send(const std::string& peer, Envelope& envelope) {
   const auto t0 = Clock::now();
@@ -200,7 +218,7 @@ ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& rol
   }
 }
 
-ServiceSocket::~ServiceSocket() = default;
+ServiceSocket::~ServiceSocket() { close_monitored(socket_, monitor_); }
 
 void ServiceSocket::send(Envelope& envelope) {
   const auto t0 = Clock::now();
