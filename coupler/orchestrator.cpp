@@ -321,37 +321,35 @@ void Orchestrator::write_bed() const {
   bed.write("/particles/density", rho.data(), {n});
 }
 
-void Orchestrator::coupling_step() {
-  const Tick next = tick_ + time_.ticks_per_coupling;
-  if (fluid_.needed) {
-    // Serial staggered scheme (DESIGN.md): the gas advances first on the solid phase at
-    // tick_, then the particles advance under the new gas fields.
-    const auto t0 = Clock::now();
-    map_particles();
-    Envelope x;
-    x.set_sim_tick(tick_);
-    wire::Exchange* ex = x.mutable_exchange();
-    const coupling::Exchange& exchange = force_model_->last_exchange();
-    plumbing::put(porosity_, ex->mutable_porosity());
-    plumbing::put(exchange.solid_velocity, ex->mutable_solid_velocity());  // beta-weighted (forces.hpp)
-    plumbing::put(exchange.beta, ex->mutable_beta());
-    coupler_seconds_ += seconds_between(t0, Clock::now());
-    send(fluid_, x);
-    Envelope a;
-    a.set_sim_tick(tick_);
-    a.mutable_advance()->set_until_tick(next);
-    send(fluid_, a);
-    const Envelope f = await(fluid_, Envelope::kFields, next);
-    take_fields(f.fields());
-  }
+void Orchestrator::send_exchange_and_advance(Tick next) {
+  const auto t0 = Clock::now();
+  map_particles();
+  Envelope x;
+  x.set_sim_tick(tick_);
+  wire::Exchange* ex = x.mutable_exchange();
+  const coupling::Exchange& exchange = force_model_->last_exchange();
+  plumbing::put(porosity_, ex->mutable_porosity());
+  plumbing::put(exchange.solid_velocity, ex->mutable_solid_velocity());  // beta-weighted (forces.hpp)
+  plumbing::put(exchange.beta, ex->mutable_beta());
+  coupler_seconds_ += seconds_between(t0, Clock::now());
+  send(fluid_, x);
+  Envelope a;
+  a.set_sim_tick(tick_);
+  a.mutable_advance()->set_until_tick(next);
+  send(fluid_, a);
+}
+
+void Orchestrator::send_forces_and_advance(Tick next) {
   if (fluid_.needed) {  // a DEM-only run has no fluid force to send
-    // DESIGN.md step 4: drag with the beta_i the gas felt and the new gas velocity, so
-    // that the particles get exactly minus what the gas got.
+    // DESIGN.md step 4: drag with the beta_i of the last exchange and the current gas
+    // velocity. In the serial scheme the gas has just advanced with that exchange, so the
+    // particles get exactly minus what the gas got (conservation in summary.json).
     const auto t0 = Clock::now();
     const coupling::ParticleForces& pf =
         force_model_->forces(particle_set(), {gas_velocity_, pressure_gradient_}, coupling::DragUpdate::kFrozen);
     force_ = pf.total;
-    worst_momentum_residual_ = std::max(worst_momentum_residual_, force_model_->conservation().momentum_residual);
+    if (scene_.coupling.scheme == "serial")
+      worst_momentum_residual_ = std::max(worst_momentum_residual_, force_model_->conservation().momentum_residual);
     Envelope fe;
     fe.set_sim_tick(tick_);
     plumbing::put(force_, fe.mutable_forces()->mutable_force());
@@ -362,8 +360,26 @@ void Orchestrator::coupling_step() {
   a.set_sim_tick(tick_);
   a.mutable_advance()->set_until_tick(next);
   send(dem_, a);
-  const Envelope st = await(dem_, Envelope::kState, next);
-  take_state(st.state(), false);
+}
+
+void Orchestrator::coupling_step() {
+  const Tick next = tick_ + time_.ticks_per_coupling;
+  if (!fluid_.needed) {
+    send_forces_and_advance(next);
+  } else if (scene_.coupling.scheme == "serial") {
+    // Serial staggered scheme (DESIGN.md): the gas advances first on the solid phase at
+    // tick_, then the particles advance under the new gas fields.
+    send_exchange_and_advance(next);
+    take_fields(await(fluid_, Envelope::kFields, next).fields());
+    send_forces_and_advance(next);
+  } else {
+    // Parallel (Jacobi) scheme: both advance at once from tick_, the particles under the
+    // gas fields of tick_ (one coupling interval older than in the serial scheme).
+    send_exchange_and_advance(next);
+    send_forces_and_advance(next);
+    take_fields(await(fluid_, Envelope::kFields, next).fields());
+  }
+  take_state(await(dem_, Envelope::kState, next).state(), false);
   tick_ = next;
   ++coupling_steps_;
 }

@@ -49,6 +49,10 @@ class Orchestrator {
   void handshake();
   void send_setup();
   void coupling_step();
+  /// Maps the particles, sends Exchange and Advance to the fluid.
+  void send_exchange_and_advance(Tick next);
+  /// Computes the fluid forces (fluid runs), sends Forces and Advance to the DEM.
+  void send_forces_and_advance(Tick next);
   void record_series();
   void write_frame();
   void write_bed() const;

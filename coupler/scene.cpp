@@ -170,6 +170,8 @@ Scene read(SceneReader& r) {
                                   "coupling step = fluid step; a whole number of DEM steps"});
   s.coupling.drag_law = r.text({"coupling.drag_law", "single_sphere_dalla_valle",
                                 coupling::drag_laws().names(), "drag law"});
+  s.coupling.scheme = r.text({"coupling.scheme", "serial", {"serial", "parallel"},
+                              "serial: gas first, then particles with the new gas; parallel: both at once on lagged data"});
   std::vector<std::string> schemes = coupling::porosity_schemes().names();
   schemes.insert(schemes.begin(), "auto");
   s.coupling.porosity_scheme = r.text({"coupling.porosity_scheme", "auto", schemes,
