@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "dem/bed.hpp"
 #include "plumbing/arrays.hpp"
 
 namespace cgc::dem_service {
@@ -33,6 +34,7 @@ void DemService::setup(const wire::Setup& s, Envelope& answer) {
   if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
   for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
   p.dt = s.tick_seconds();
+  p.threads = d.threads();
 
   const std::size_t n = static_cast<std::size_t>(d.radius_size());
   const auto x = plumbing::get_vec3(d.position(), n, "DemSetup.position");
@@ -67,7 +69,9 @@ void DemService::fill_state(Envelope& answer, bool with_radii) const {
   st->set_kinetic_energy(diag.kinetic_energy);
   st->set_max_overlap_ratio(diag.max_overlap_ratio);
   st->set_mean_contacts(diag.mean_contacts);
-  st->set_bed_height(diag.bed_height);
+  const dem::BedSummary bed = dem::measure_bed(*solver_);
+  st->set_bed_height(bed.bed_height);
+  st->set_bulk_packing_fraction(bed.bulk_packing);
   st->set_steps_done(solver_->steps_done());
 }
 
