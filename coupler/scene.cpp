@@ -146,11 +146,18 @@ Scene read(SceneReader& r) {
 
   read_fill(r, s);
   s.particles_file = r.text({"particles.file", "", {}, "a saved bed (bed.h5 of an earlier run) to start from, instead of list and fill"});
+  const double file_fine = r.number({"particles.file_fine_diameter", 0.0, 0.0, 10.0, false, "m",
+                                     "diameter d_f every particle of the saved bed stands for (coarse grain); 0: as saved"});
   if (!r.describing()) {
     if (!s.particles_file.empty()) {
       if (!s.particles.empty())
         throw InputError("particles.file", "give either a saved bed or particles.list / particles.fill, not both");
       s.particles = read_bed(s.particles_file);
+      for (std::size_t i = 0; i < s.particles.size() && file_fine > 0.0; ++i) {
+        if (file_fine > s.particles[i].diameter * (1.0 + 1e-12))
+          throw InputError("particles.file_fine_diameter", "exceeds the saved particles' diameter");
+        s.particles[i].fine_diameter = file_fine;
+      }
     }
     if (s.particles.empty())
       throw InputError("particles", "no particles: give particles.list, particles.fill or particles.file");
