@@ -1,5 +1,10 @@
 #include "fluid/model.hpp"
 
+#include <string>
+
+#include "core/error.hpp"
+#include "fluid/mac.hpp"
+#include "fluid/plug_flow.hpp"
 #include "fluid/uniform.hpp"
 
 namespace cgc::fluid {
@@ -17,11 +22,21 @@ double InflowSchedule::at(double t) const {
   return points.back().second;
 }
 
+void Model::restore(const std::vector<double>& state) {
+  if (!state.empty())
+    throw RunError("fluid: this model keeps no state, but the checkpoint holds " +
+                   std::to_string(state.size()) + " values");
+}
+
 const Registry<ModelFactory>& models() {
   static const Registry<ModelFactory> registry = [] {
     Registry<ModelFactory> r;
     r.add("uniform", [] { return ModelFactory{&make_uniform}; },
           "uniform gas velocity, zero pressure gradient (dilute tests)");
+    r.add("mac", [] { return ModelFactory{&make_mac}; },
+          "volume-averaged gas flow (model A) on a staggered grid, implicit exchange");
+    r.add("plug_flow", [] { return ModelFactory{&make_plug_flow}; },
+          "one-dimensional drag balance along y, layer by layer (fixed beds, sweeps)");
     return r;
   }();
   return registry;
