@@ -205,6 +205,11 @@ void Orchestrator::send_setup() {
     fl->set_pressure_tolerance(scene_.fluid.pressure_tolerance);
     fl->set_max_iterations(scene_.fluid.max_iterations);
     fl->set_threads(scene_.fluid.threads);
+    fl->set_convection(scene_.fluid.convection);
+    fl->set_explicit_exchange(!scene_.fluid.implicit_exchange);
+    fl->set_free_slip_x(scene_.fluid.wall_x == "free_slip");
+    fl->set_free_slip_z(scene_.fluid.wall_z == "free_slip");
+    fl->set_preconditioner(scene_.fluid.preconditioner);
     send(fluid_, f);
   }
 

@@ -112,6 +112,13 @@ Scene read(SceneReader& r) {
                                          "relative residual of the pressure solve"});
   s.fluid.max_iterations = static_cast<int>(r.integer({"fluid.max_iterations", 1000, 1, 1000000,
                                                       "iteration limit of the pressure solve"}));
+  s.fluid.convection = r.boolean({"fluid.convection", true, "momentum convection of the gas (model mac)"});
+  s.fluid.implicit_exchange = r.boolean({"fluid.implicit_exchange", true,
+                                         "implicit momentum exchange; false only to compare (unstable at the paper's step)"});
+  s.fluid.wall_x = r.text({"fluid.wall_x", "no_slip", {"no_slip", "free_slip"}, "gas condition on the walls at x = lo, hi"});
+  s.fluid.wall_z = r.text({"fluid.wall_z", "no_slip", {"no_slip", "free_slip"}, "gas condition on the walls at z = lo, hi"});
+  s.fluid.preconditioner = r.text({"fluid.preconditioner", "multigrid", {"multigrid", "jacobi"},
+                                   "preconditioner of the CG pressure solve"});
   s.fluid.threads = static_cast<int>(r.integer({"fluid.threads", 0, 0, 1024, "OpenMP threads of the fluid service (0: its default)"}));
 
   s.dem.gravity = r.vec3({"dem.gravity", Vec3{0.0, -9.81, 0.0}, -1e3, 1e3, "m/s^2", "gravitational acceleration"});

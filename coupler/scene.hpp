@@ -41,6 +41,10 @@ struct Scene {
     double pressure_tolerance = 1e-8;
     int max_iterations = 1000;
     int threads = 0;
+    bool convection = true;
+    bool implicit_exchange = true;
+    std::string wall_x = "no_slip", wall_z = "no_slip";
+    std::string preconditioner = "multigrid";
   } fluid;
 
   struct Dem {

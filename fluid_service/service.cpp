@@ -39,6 +39,13 @@ void FluidService::setup(const wire::Setup& s, Envelope& answer) {
     setup_.inflow.points.emplace_back(f.inflow_time(i), f.inflow_velocity(i));
   setup_.pressure_tolerance = f.pressure_tolerance();
   setup_.max_iterations = f.max_iterations();
+  setup_.convection = f.convection();
+  setup_.implicit_exchange = !f.explicit_exchange();
+  setup_.wall_x = f.free_slip_x() ? fluid::Wall::free_slip : fluid::Wall::no_slip;
+  setup_.wall_z = f.free_slip_z() ? fluid::Wall::free_slip : fluid::Wall::no_slip;
+  if (f.preconditioner() == "jacobi") setup_.preconditioner = fluid::Preconditioner::jacobi;
+  else if (f.preconditioner().empty() || f.preconditioner() == "multigrid") setup_.preconditioner = fluid::Preconditioner::multigrid;
+  else throw RunError("FluidSetup.preconditioner '" + f.preconditioner() + "' is not multigrid or jacobi");
 
   model_ = fluid::make_model(f.model(), setup_, "FluidSetup.model");
   const std::size_t n = setup_.grid.cells();
