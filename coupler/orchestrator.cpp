@@ -271,6 +271,9 @@ void Orchestrator::take_fields(const wire::Fields& f) {
   fluid_.compute_seconds += f.timing().compute_seconds();
   fluid_iterations_ = f.iterations();
   fluid_residual_ = f.residual();
+  iterations_sum_ += f.iterations();
+  iterations_max_ = std::max(iterations_max_, f.iterations());
+  residual_max_ = std::max(residual_max_, f.residual());
 }
 
 coupling::ParticleSet Orchestrator::particle_set() const {
@@ -484,6 +487,10 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
     c.set("min_porosity_before_floor", min_porosity_);
     c.set("worst_momentum_residual", worst_momentum_residual_);
     c.set("worst_solid_volume_residual", worst_volume_residual_);
+    plumbing::Json& ps = j.object("pressure_solve");
+    ps.set("mean_iterations", coupling_steps_ ? static_cast<double>(iterations_sum_) / static_cast<double>(coupling_steps_) : 0.0);
+    ps.set("max_iterations", iterations_max_);
+    ps.set("max_final_residual", residual_max_);
   }
   if (!dpdy_.empty()) {
     // Mean and standard deviation over the second half of the run (PAPER.md: time mean

@@ -102,7 +102,9 @@ class Orchestrator {
   std::vector<Vec3> gas_velocity_, pressure_gradient_;
   std::vector<double> pressure_, porosity_;
   cgcosim::wire::State last_state_;
-  int fluid_iterations_ = 0;
+  int fluid_iterations_ = 0, iterations_max_ = 0;
+  long long iterations_sum_ = 0;
+  double residual_max_ = 0.0;
   double fluid_residual_ = 0.0;
   coupling::DragLaw drag_;
   coupling::GasProps gas_;
