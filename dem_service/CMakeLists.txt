@@ -1,6 +1,10 @@
 # dem_core: the DEM library (plain structs; no sockets, Protobuf or HDF5).
 add_library(dem_core STATIC
-  dem/solver.cpp)
+  dem/bed.cpp
+  dem/contact.cpp
+  dem/neighbour.cpp
+  dem/solver.cpp
+  dem/time_step.cpp)
 target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_core PUBLIC cgc_core OpenMP::OpenMP_CXX PRIVATE cgc_warnings)
 

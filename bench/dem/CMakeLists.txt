@@ -1,0 +1,7 @@
+# dem_core kernels: solver steps on settled-like beds of ~10k, ~83k and ~280k grains
+# (particle-steps per second, 1 and 2 threads) and the neighbour-list build. The settled
+# 6 mm bed they are made from is computed once and cached in this build folder.
+cgc_add_bench(bench_dem
+  SOURCES bench_dem.cpp
+  LIBS dem_core cgc_core)
+target_compile_definitions(bench_dem PRIVATE CGC_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -5,7 +5,13 @@
 // Contract with the service adapter (dem_service/service.cpp): every array in this
 // public API is indexed by particle id, 0..N-1 in the order the particles were given.
 // Any internal reordering (by cell, for locality) stays hidden behind it.
+//
+// Call protocol: construct (validates the parameters, throws InputError naming the
+// field), then repeatedly set_external_forces / set_linearised_drag (optional; held
+// until the next call) and advance(steps); read the state and diagnostics in between.
+// Results are bit-identical whatever the OpenMP thread count.
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "core/ticks.hpp"
@@ -14,73 +20,151 @@
 namespace cgc::dem {
 
 /// The contact law's parameters in physical terms (PAPER.md Table 1); damping and
-/// contact time are derived from them.
+/// contact time are derived from them (see contact_time, normal_damping).
 struct ContactParams {
-  double k_n = 1.0e4;          ///< normal spring stiffness [N/m]
-  double restitution = 0.5;    ///< normal coefficient of restitution e, in (0, 1]
-  double friction = 0.1;       ///< Coulomb friction coefficient mu
-  double k_t_ratio = 2.0 / 7.0;  ///< tangential stiffness k_t / k_n
+  double k_n = 1.0e4;            ///< normal spring stiffness [N/m]
+  double restitution = 0.5;      ///< normal coefficient of restitution e, in (0, 1]
+  double friction = 0.1;         ///< Coulomb friction coefficient mu [-], >= 0
+  double k_t_ratio = 2.0 / 7.0;  ///< tangential stiffness k_t / k_n [-], > 0
+  /// Tangential damping C_t / C_n [-], >= 0. The default 2/7 gives the tangential
+  /// oscillator the damping ratio of the normal one when k_t = 2/7 k_n: a solid sphere's
+  /// tangential effective mass is 2/7 m_eff (1/m_t = 1/m_eff + a_i^2/I_i + a_j^2/I_j with
+  /// I = 2/5 m r^2), so k_t / m_t = k_n / m_eff and C_t / (2 sqrt(k_t m_t)) = zeta_n.
+  double damping_t_ratio = 2.0 / 7.0;
 };
 
-/// Planar walls on the faces of an axis-aligned box.
+/// Planar walls on the faces of an axis-aligned box; each acts on a particle with the
+/// contact law of a pair of effective mass m (the wall being infinitely heavy), so the
+/// wall restitution equals the pair restitution.
 struct Walls {
-  Vec3 lo, hi;                 ///< box corners [m]
+  Vec3 lo, hi;  ///< box corners [m]
   bool enabled[6] = {true, true, true, true, true, true};  ///< x-, x+, y-, y+, z-, z+
 };
 
+/// Everything the solver needs besides the particles.
 struct Params {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< [m/s^2]
-  ContactParams contact;
-  Walls walls;
-  double dt = 0.0;                ///< DEM time step [s]
+  ContactParams contact;          ///< the contact law, shared by pairs and walls
+  Walls walls;                    ///< the box
+  double dt = 0.0;                ///< DEM time step [s], in (0, stable_time_step]
+  /// Verlet-list skin [m]: pairs closer than r_i + r_j + skin are listed; the list is
+  /// rebuilt when a particle has moved skin / 2. 0 picks 0.1 x the largest diameter.
+  double skin = 0.0;
+  /// false freezes every particle's spin (infinite moment of inertia): spheres then
+  /// slide like blocks. For tests against block answers and point-particle comparisons.
+  bool rotation = true;
+  int threads = 0;  ///< OpenMP threads; 0 uses the OpenMP default (omp_set_num_threads)
 };
 
 /// One particle as given at set-up (or read back from a saved bed).
 struct Particle {
-  Vec3 position;                  ///< [m]
-  Vec3 velocity;                  ///< [m/s]
-  Vec3 angular_velocity;          ///< [rad/s]
-  double radius = 0.0;            ///< [m]
-  double density = 0.0;           ///< [kg/m^3]
+  Vec3 position;          ///< centre [m]
+  Vec3 velocity;          ///< [m/s]
+  Vec3 angular_velocity;  ///< [rad/s]
+  double radius = 0.0;    ///< [m]
+  double density = 0.0;   ///< [kg/m^3]
 };
 
-/// Bulk diagnostics of the current state.
+/// Bulk diagnostics of the current state. Sums are formed in a fixed order, so they are
+/// bit-identical whatever the thread count.
 struct Diagnostics {
-  double kinetic_energy = 0.0;    ///< translational + rotational [J]
-  double max_overlap_ratio = 0.0; ///< largest overlap / diameter of the pair
-  double mean_contacts = 0.0;     ///< contacts per particle (walls excluded)
-  double bed_height = 0.0;        ///< top of the particle bed [m]
+  double kinetic_energy = 0.0;     ///< translational + rotational [J]
+  /// Energy stored in the contact springs, pairs and walls: sum of k_n delta^2 / 2 +
+  /// k_t |xi|^2 / 2 over contacts (xi the tangential spring) [J].
+  double elastic_energy = 0.0;
+  /// Largest overlap over contacts, divided by the mean diameter of the pair (r_i + r_j)
+  /// or, at a wall, by the particle's diameter [-].
+  double max_overlap_ratio = 0.0;
+  double mean_contacts = 0.0;      ///< particle-particle contacts per particle (x2 / N)
+  /// Top of the bed [m]: the mean over x-z columns (one largest diameter wide, inside the
+  /// walls' x-z extent) of the highest particle top (y + r) whose centre lies in the
+  /// column; empty columns skipped. See bed.hpp for why this definition.
+  double bed_height = 0.0;
 };
 
-/// Contact duration of a linear spring-dashpot pair of effective mass `m_eff`
-/// (PAPER.md §2): t_c = pi / (omega_0 sqrt(1 - zeta^2)).
+/// Damping ratio zeta = -ln e / sqrt(pi^2 + ln^2 e) of a linear spring-dashpot that gives
+/// restitution `e` (PAPER.md §2; e.g. Tsuji, Tanaka & Ishida 1992).
+double damping_ratio(double restitution);
+
+/// Normal damping C_n = 2 zeta sqrt(k_n m_eff) [kg/s] of a pair of effective mass
+/// `m_eff` [kg] (PAPER.md §2). A wall contact uses m_eff = m.
+double normal_damping(const ContactParams& c, double m_eff);
+
+/// Contact duration of a linear spring-dashpot pair of effective mass `m_eff` [kg]
+/// (PAPER.md §2): t_c = pi / (omega_0 sqrt(1 - zeta^2)), omega_0 = sqrt(k_n / m_eff) [s].
 double contact_time(const ContactParams& c, double m_eff);
 
+/// Largest time step [s] that the integrator is held to be stable at for these
+/// particles: 2 (sqrt(1 + 4 zeta^2) - 2 zeta) / omega_max, the exact bound of the
+/// solver's scheme on a damped oscillator (time_step.cpp), with omega_max^2 = 2 Z k / m_min
+/// the Gershgorin bound of a particle of the lightest mass touching Z = 12 others (dense
+/// monodisperse packing), k = max(k_n, 7/2 k_t) (the tangential mode of a solid sphere
+/// has mass 2/7 m). About 0.118 t_c for e = 0.5. Throws InputError if `particles` is
+/// empty.
+double stable_time_step(const ContactParams& c, const std::vector<Particle>& particles);
+
+/// The default DEM step [s]: `fraction` of the contact time of the stiffest, lightest pair
+/// (the two lightest particles: m_eff = m_min / 2). The paper-style default is t_c / 20.
+double default_time_step(const Params& params, const std::vector<Particle>& particles,
+                         double fraction = 1.0 / 20.0);
+
+/// The DEM solver: velocity-Verlet integration of translation and rotation with the
+/// contact law of contact.hpp, cell + Verlet-list neighbour search and OpenMP loops.
 class Solver {
  public:
+  /// Validates `params` and `particles` (InputError naming the field, e.g.
+  /// "dem.time_step" when dt exceeds stable_time_step, with the numbers) and computes
+  /// the initial contact forces.
   Solver(const Params& params, std::vector<Particle> particles);
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
 
+  /// Number of particles.
   std::size_t size() const { return n_; }
+  /// The parameters as given (dt and skin as used).
   const Params& params() const { return params_; }
+  /// DEM steps advanced since construction.
   Tick steps_done() const { return steps_; }
 
   /// External force on each particle (by id) [N], held constant until the next call.
   void set_external_forces(const std::vector<Vec3>& force);
 
+  /// Linearised drag: from now on particle i also feels beta_i (u_i - v_i), re-evaluated
+  /// at every substep with its current velocity v_i (integrated implicitly, so stable for
+  /// any beta). `beta` [kg/s] and `gas_velocity` u [m/s] are by id; held until the next
+  /// call; two empty vectors switch the drag off. The total force is then
+  /// F_i = f_i + beta_i (u_i - v_i) with f_i from set_external_forces (DESIGN.md step 5).
+  void set_linearised_drag(const std::vector<double>& beta, const std::vector<Vec3>& gas_velocity);
+
   /// Advances `steps` DEM steps of params().dt.
   void advance(Tick steps);
 
+  /// Centres by id [m].
   std::vector<Vec3> positions() const;
+  /// Velocities by id [m/s].
   std::vector<Vec3> velocities() const;
+  /// Angular velocities by id [rad/s].
+  std::vector<Vec3> angular_velocities() const;
+  /// Radii by id [m].
   std::vector<double> radii() const;
+  /// Masses by id [kg] (density x 4/3 pi r^3).
+  std::vector<double> masses() const;
+  /// Particle-particle contacts of each particle, by id (walls excluded).
+  std::vector<int> contact_counts() const;
+  /// Bulk diagnostics of the current state.
   Diagnostics diagnostics() const;
+  /// Neighbour-list builds so far (the first one included); for benchmarks and tests.
+  std::size_t neighbour_builds() const;
 
  private:
+  struct Impl;
   Params params_;
   std::size_t n_ = 0;
   Tick steps_ = 0;
-  std::vector<Vec3> x_, v_, w_, f_ext_;
-  std::vector<double> r_, m_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace cgc::dem

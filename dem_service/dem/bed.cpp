@@ -1,0 +1,68 @@
+#include "dem/bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cgc::dem {
+
+double surface_height(const std::vector<Vec3>& x, const std::vector<double>& r,
+                      const Walls& box, double column) {
+  if (x.empty()) return 0.0;
+  const double lx = box.hi.x - box.lo.x, lz = box.hi.z - box.lo.z;
+  const int nx = column > 0.0 && lx > column ? static_cast<int>(lx / column) : 1;
+  const int nz = column > 0.0 && lz > column ? static_cast<int>(lz / column) : 1;
+  auto col = [](double v, double lo, double len, int n) {
+    if (n == 1 || !(v > lo)) return 0;
+    const int i = static_cast<int>((v - lo) / len * n);
+    return std::min(i, n - 1);
+  };
+  std::vector<double> top(static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz),
+                          -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const std::size_t c = static_cast<std::size_t>(col(x[i].x, box.lo.x, lx, nx)) +
+                          static_cast<std::size_t>(nx) *
+                              static_cast<std::size_t>(col(x[i].z, box.lo.z, lz, nz));
+    top[c] = std::max(top[c], x[i].y + r[i]);
+  }
+  double sum = 0.0;
+  int used = 0;
+  for (double t : top)
+    if (std::isfinite(t)) { sum += t; ++used; }
+  return sum / used;
+}
+
+SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
+  SettleResult result;
+  double mass = 0.0;
+  for (double m : solver.masses()) mass += m;
+  while (result.steps < criteria.max_steps) {
+    solver.advance(criteria.check_interval);
+    result.steps += criteria.check_interval;
+    result.rms_speed = std::sqrt(2.0 * solver.diagnostics().kinetic_energy / mass);
+    if (result.rms_speed < criteria.rms_speed) {
+      result.settled = true;
+      break;
+    }
+  }
+  return result;
+}
+
+BedSummary measure_bed(const Solver& solver) {
+  BedSummary s;
+  const Walls& box = solver.params().walls;
+  const std::vector<double> r = solver.radii();
+  const Diagnostics d = solver.diagnostics();
+  s.particles = r.size();
+  for (double ri : r) s.particle_volume += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+  s.floor = box.lo.y;
+  s.bed_height = d.bed_height - box.lo.y;
+  const double area = (box.hi.x - box.lo.x) * (box.hi.z - box.lo.z);
+  s.bulk_packing = s.bed_height > 0.0 ? s.particle_volume / (area * s.bed_height) : 0.0;
+  s.mean_contacts = d.mean_contacts;
+  s.max_overlap_ratio = d.max_overlap_ratio;
+  return s;
+}
+
+}  // namespace cgc::dem

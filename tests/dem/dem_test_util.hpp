@@ -1,0 +1,59 @@
+#pragma once
+// Shared set-up for the dem_core tests. Masses and contact times are recomputed here from
+// their textbook formulas, never taken from the code under test.
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "dem/solver.hpp"
+
+namespace cgc::dem::test {
+
+inline constexpr double kG = 9.81;        // [m/s^2]
+inline constexpr double kRho = 1000.0;    // PAPER.md Table 1 [kg/m^3]
+inline constexpr double kRadius = 3e-3;   // the paper's 6 mm grains [m]
+
+/// Mass of a sphere [kg].
+inline double sphere_mass(double r, double rho = kRho) {
+  return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+/// t_c = pi / sqrt(k / m_eff - (C / 2 m_eff)^2) with C = 2 zeta sqrt(k m_eff),
+/// zeta = -ln e / sqrt(pi^2 + ln^2 e): the half period of the damped oscillator.
+inline double analytic_contact_time(double k, double e, double m_eff) {
+  const double le = std::log(e);
+  const double zeta = -le / std::sqrt(std::numbers::pi * std::numbers::pi + le * le);
+  const double c = 2.0 * zeta * std::sqrt(k * m_eff);
+  return std::numbers::pi / std::sqrt(k / m_eff - (c / (2.0 * m_eff)) * (c / (2.0 * m_eff)));
+}
+
+/// Paper parameters (Table 1), no gravity, no walls, dt unset.
+inline Params free_space() {
+  Params p;
+  p.gravity = Vec3{};
+  for (bool& on : p.walls.enabled) on = false;
+  return p;
+}
+
+/// Deterministic uniform numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
+struct Lcg {
+  unsigned long long s;
+  double next() {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5;
+  }
+};
+
+/// A particle at `x` with velocity `v`.
+inline Particle particle(Vec3 x, Vec3 v = {}, double r = kRadius, Vec3 w = {}) {
+  Particle q;
+  q.position = x;
+  q.velocity = v;
+  q.angular_velocity = w;
+  q.radius = r;
+  q.density = kRho;
+  return q;
+}
+
+}  // namespace cgc::dem::test

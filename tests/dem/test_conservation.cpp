@@ -1,0 +1,137 @@
+// Invariants: energy with elastic frictionless contacts, and linear and angular momentum
+// of a free cluster (every pair force is computed once and applied with both signs, and
+// the mid-overlap lever arms r_i - delta/2 + r_j - delta/2 add up to the centre
+// distance, so pair torques balance the moment of the pair forces exactly).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/lattice.hpp"
+#include "dem/solver.hpp"
+#include "dem_test_util.hpp"
+
+namespace cgc::dem {
+namespace {
+
+using test::analytic_contact_time;
+using test::kG;
+using test::Lcg;
+using test::particle;
+using test::sphere_mass;
+
+TEST(Conservation, ElasticFrictionlessDenseBoxConservesEnergy) {
+  // 512 grains of 6 mm on a lattice at packing 0.49 in a 5 cm box with its six walls,
+  // gravity on, random velocities (0.2 m/s rms per axis) and spins; e = 1, mu = 0.
+  // E = kinetic (+ rotational) + k delta^2 / 2 over pair and wall contacts + m g y, all
+  // computed here from the public state (O(N^2) overlaps).
+  // Step: velocity Verlet's energy error is bounded per contact but each contact that
+  // opens or closes inside a step leaves an O((omega dt)^2) fraction of its energy
+  // behind, and these add up as a random walk (measured: 1.3e-3 of the kinetic energy
+  // over 1e5 steps at t_c / 20). The 1e-6 over 1e5 steps needs omega dt ~ 3e-3,
+  // so this test runs at t_c / 1000 (measured 2.2e-7 of the initial kinetic energy).
+  // The bound is taken relative to the initial kinetic energy, not to the total: the
+  // total is dominated by m g y (10x larger here), which would hide errors.
+  const double r = 3e-3, box = 0.05;
+  LatticeSpec lattice;
+  lattice.hi = {box, box, box};
+  lattice.spacing = 2.04 * r;
+  const std::vector<Vec3> points = lattice_positions(lattice);
+  ASSERT_EQ(points.size(), 512u);
+  Lcg rng{42};
+  std::vector<Particle> ps;
+  for (const Vec3& x : points)
+    ps.push_back(particle(x, {0.7 * rng.next(), 0.7 * rng.next(), 0.7 * rng.next()}, r,
+                          {200 * rng.next(), 200 * rng.next(), 200 * rng.next()}));
+  Params p;
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {box, box, box};
+  p.contact.restitution = 1.0;
+  p.contact.friction = 0.0;
+  const double m = sphere_mass(r);
+  p.dt = analytic_contact_time(p.contact.k_n, 1.0, m / 2) / 1000.0;
+  Solver s(p, ps);
+
+  auto energies = [&](double& kinetic) {
+    const std::vector<Vec3> x = s.positions(), v = s.velocities(), w = s.angular_velocities();
+    const double inertia = 0.4 * m * r * r;
+    kinetic = 0.0;
+    double e = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      kinetic += 0.5 * m * dot(v[i], v[i]) + 0.5 * inertia * dot(w[i], w[i]);
+      e += m * kG * x[i].y;
+      for (int a = 0; a < 3; ++a) {  // walls
+        const double lo = r - x[i][a], hi = r - (box - x[i][a]);
+        if (lo > 0) e += 0.5 * p.contact.k_n * lo * lo;
+        if (hi > 0) e += 0.5 * p.contact.k_n * hi * hi;
+      }
+      for (std::size_t j = i + 1; j < x.size(); ++j) {
+        const double delta = 2 * r - norm(x[i] - x[j]);
+        if (delta > 0) e += 0.5 * p.contact.k_n * delta * delta;
+      }
+    }
+    return e + kinetic;
+  };
+  double k0 = 0.0;
+  const double e0 = energies(k0);
+  double worst = 0.0, k = 0.0;
+  for (int chunk = 0; chunk < 20; ++chunk) {
+    s.advance(5000);
+    worst = std::max(worst, std::fabs(energies(k) - e0));
+  }
+  EXPECT_EQ(s.steps_done(), 100000);
+  EXPECT_LT(worst / k0, 1e-6);
+  // The gas stayed dense and collisional: a run without contacts conserves trivially.
+  EXPECT_GT(s.diagnostics().mean_contacts, 0.05);
+  // The solver's own kinetic energy agrees with the one formed here (sums differ only
+  // in order: 1e-12 relative).
+  EXPECT_NEAR(s.diagnostics().kinetic_energy, k, 1e-12 * k);
+}
+
+TEST(Conservation, FreeClusterConservesLinearAndAngularMomentum) {
+  // A dense cluster in free space (no walls, no gravity), with friction and damping on so
+  // that tangential forces and torques are active. Pair forces cancel exactly in
+  // exact arithmetic; in floating point, m v changes by round-off each step: the bound
+  // 1e-12 of sum m |v| allows ~sqrt(N steps) = 300 ulps of drift (the check still fails
+  // for a one-sided force, which changes P by its impulse, O(1)).
+  const double r = 3e-3;
+  LatticeSpec lattice;
+  lattice.hi = {0.04, 0.04, 0.04};
+  lattice.spacing = 1.99 * r;  // slightly overlapping: the cluster springs apart
+  lattice.jitter = 0.02 * r;
+  lattice.seed = 7;
+  Lcg rng{9};
+  std::vector<Particle> ps;
+  for (const Vec3& x : lattice_positions(lattice))
+    ps.push_back(particle(x, {0.2 * rng.next(), 0.2 * rng.next(), 0.2 * rng.next()}, r,
+                          {300 * rng.next(), 300 * rng.next(), 300 * rng.next()}));
+  Params p = test::free_space();
+  const double m = sphere_mass(r), inertia = 0.4 * m * r * r;
+  p.dt = analytic_contact_time(p.contact.k_n, p.contact.restitution, m / 2) / 20.0;
+  Solver s(p, ps);
+  auto momenta = [&](Vec3& lin, Vec3& ang, double& scale_p, double& scale_l) {
+    const std::vector<Vec3> x = s.positions(), v = s.velocities(), w = s.angular_velocities();
+    lin = ang = Vec3{};
+    scale_p = scale_l = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      lin += m * v[i];
+      ang += m * cross(x[i], v[i]) + inertia * w[i];
+      scale_p += m * norm(v[i]);
+      scale_l += m * norm(x[i]) * norm(v[i]) + inertia * norm(w[i]);
+    }
+  };
+  Vec3 p0, l0, p1, l1;
+  double sp, sl, sp1, sl1;
+  momenta(p0, l0, sp, sl);
+  s.advance(10000);
+  momenta(p1, l1, sp1, sl1);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(p1[a], p0[a], 1e-12 * sp);
+    EXPECT_NEAR(l1[a], l0[a], 1e-12 * sl);
+  }
+  // The cluster did interact (overlaps sprang it apart, friction changed the spins).
+  EXPECT_GT(std::fabs(sl1 - sl), 1e-3 * sl);
+  EXPECT_GT(std::fabs(sp1 - sp), 1e-3 * sp);
+}
+
+}  // namespace
+}  // namespace cgc::dem

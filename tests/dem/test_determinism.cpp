@@ -1,0 +1,99 @@
+// Bit-identical results whatever the thread count, and the by-id API hiding the
+// internal reordering by cell.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+
+#include "core/lattice.hpp"
+#include "dem/solver.hpp"
+#include "dem_test_util.hpp"
+
+namespace cgc::dem {
+namespace {
+
+using test::particle;
+
+// A dense box of 4 mm grains on a jittered lattice with random velocities (0.3 m/s rms
+// per axis), colliding and settling under gravity.
+struct Box {
+  Params params;
+  std::vector<Particle> particles;
+};
+
+Box settling_box() {
+  Box b;
+  const double r = 2e-3;
+  LatticeSpec lattice;
+  lattice.hi = {0.06, 0.12, 0.06};
+  lattice.spacing = 2.1 * r;
+  lattice.jitter = 0.04 * r;
+  lattice.seed = 3;
+  lattice.count = 5000;  // above the solver's threshold for running threaded
+  lattice.fill = LatticeFill::kBottomUp;
+  test::Lcg rng{17};
+  for (const Vec3& x : lattice_positions(lattice))
+    b.particles.push_back(particle(x, {rng.next(), rng.next(), rng.next()}, r));
+  b.params.walls.lo = {0, 0, 0};
+  b.params.walls.hi = lattice.hi;
+  b.params.dt = default_time_step(b.params, b.particles);
+  return b;
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
+  // 3000 steps (0.02 s) of a dense colliding gas on a floor, with tens of neighbour-list
+  // rebuilds and re-sorts. Any order-dependent sum would differ in the last bits after
+  // the first contact and diverge from there.
+  const Box b = settling_box();
+  const int saved = omp_get_max_threads();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Solver s(b.params, b.particles);
+    s.advance(3000);
+    return s;
+  };
+  Solver one = run(1);
+  Solver two = run(2);
+  omp_set_num_threads(saved);
+  EXPECT_GT(one.neighbour_builds(), 10u);
+  // Contacts exercised: ~0.09 per grain at any instant (measured), each lasting ~20
+  // steps, so every grain collides several times over the run.
+  EXPECT_GT(one.diagnostics().mean_contacts, 0.05);
+  EXPECT_TRUE(same_bits(one.positions(), two.positions()));
+  EXPECT_TRUE(same_bits(one.velocities(), two.velocities()));
+  EXPECT_TRUE(same_bits(one.angular_velocities(), two.angular_velocities()));
+  const Diagnostics d1 = one.diagnostics(), d2 = two.diagnostics();
+  EXPECT_EQ(std::memcmp(&d1, &d2, sizeof(Diagnostics)), 0);
+}
+
+TEST(Determinism, ReorderingStaysHiddenBehindParticleIds) {
+  // Distinct radii tag the particles; after many re-sorts by cell, every by-id array
+  // still belongs to the same particle: radii come back as given, and no particle jumps
+  // between steps by more than its speed allows.
+  Box b = settling_box();
+  b.particles.resize(3000);
+  for (std::size_t i = 0; i < b.particles.size(); ++i)
+    b.particles[i].radius = 1.6e-3 + 0.4e-3 * static_cast<double>(i) / 3000.0;
+  b.params.dt = default_time_step(b.params, b.particles);
+  Solver s(b.params, b.particles);
+  std::vector<Vec3> before = s.positions();
+  // Over 10 steps a grain moves 10 dt |v| = 0.07 mm at 1 m/s; a mix-up of ids would
+  // show as a jump of at least a grain spacing (>= 3.2 mm). Bound: 10 dt x 20 m/s.
+  for (int chunk = 0; chunk < 300; ++chunk) {
+    s.advance(10);
+    const std::vector<Vec3> after = s.positions();
+    for (std::size_t i = 0; i < after.size(); ++i)
+      ASSERT_LT(norm(after[i] - before[i]), 20.0 * 10 * b.params.dt) << "particle " << i;
+    before = after;
+  }
+  EXPECT_GT(s.neighbour_builds(), 5u);
+  const std::vector<double> r = s.radii();
+  for (std::size_t i = 0; i < r.size(); ++i) ASSERT_EQ(r[i], b.particles[i].radius);
+}
+
+}  // namespace
+}  // namespace cgc::dem
