@@ -271,16 +271,21 @@ TimeBase time_base(const Scene& s) {
   TimeBase tb;
   std::ostringstream msg;
   msg.precision(6);
+  // The bound dem_service refuses to exceed (core/spring_dashpot.hpp).
+  const double bound = stable_time_step(s.dem.k_n, s.dem.k_t_ratio, s.dem.restitution, m_min);
   if (s.dem.time_step == 0.0) {
     const double dt0 = s.dem.time_step_fraction * t_c;
+    if (dt0 > bound) {
+      msg << s.dem.time_step_fraction << " x t_c = " << dt0 << " s exceeds the stable step " << bound
+          << " s of a dense packing; allowed up to " << bound / t_c;
+      throw InputError("dem.time_step_fraction", msg.str());
+    }
     tb.ticks_per_coupling = static_cast<Tick>(std::ceil(s.coupling.interval / dt0 * (1.0 - 1e-12)));
     tb.dt = s.coupling.interval / static_cast<double>(tb.ticks_per_coupling);
   } else {
-    // Velocity Verlet on an undamped spring is stable below 2/omega_0 = (2/pi) t_c; the
-    // contact is resolved with fewer than 5 steps well before that, so 5 is the bound.
-    if (s.dem.time_step > t_c / 5.0) {
-      msg << s.dem.time_step << " s resolves the contact time t_c = " << t_c
-          << " s with fewer than 5 steps; allowed up to " << t_c / 5.0 << " s";
+    if (s.dem.time_step > bound) {
+      msg << s.dem.time_step << " s exceeds the stable step of a dense packing, " << bound
+          << " s (" << bound / t_c << " of the contact time t_c = " << t_c << " s)";
       throw InputError("dem.time_step", msg.str());
     }
     tb.dt = s.dem.time_step;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/spring_dashpot.hpp"
 #include "dem/solver.hpp"
 
 namespace cgc::dem {
@@ -26,16 +27,13 @@ double lightest_mass(const std::vector<Particle>& particles, const char* who) {
 double stable_time_step(const ContactParams& c, const std::vector<Particle>& particles) {
   // Gershgorin: the stiffness matrix row of a particle touching Z others holds Z k on the
   // diagonal and Z entries of size k off it, so omega_max^2 <= 2 Z k / m.
-  constexpr double kNeighbours = 12.0;
-  const double m = lightest_mass(particles, "stable_time_step");
-  const double k = std::max(c.k_n, 3.5 * c.k_t_ratio * c.k_n);
-  const double omega_max = std::sqrt(2.0 * kNeighbours * k / m);
-  const double zeta = damping_ratio(c.restitution);
   // The scheme of solver.cpp (velocity Verlet, dashpot fed the predicted velocity
   // v_n + dt a_n) on x'' = -omega^2 x - 2 zeta omega x' loses stability through the
   // eigenvalue -1 of its (x, v, a) map, at omega dt = 2 (sqrt(1 + 4 zeta^2) - 2 zeta)
   // (1.316 for e = 0.5; checked against the map's spectral radius numerically).
-  return 2.0 * (std::sqrt(1.0 + 4.0 * zeta * zeta) - 2.0 * zeta) / omega_max;
+  // The closed form lives in core/spring_dashpot.hpp, shared with the coupler's choice
+  // of the step.
+  return cgc::stable_time_step(c.k_n, c.k_t_ratio, c.restitution, lightest_mass(particles, "stable_time_step"));
 }
 
 double default_time_step(const Params& params, const std::vector<Particle>& particles,

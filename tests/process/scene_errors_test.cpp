@@ -32,7 +32,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"out_of_range", "dem.restitution=1.5", "dem.restitution: 1.5 is out of range; allowed (0, 1]"},
         BadScene{"unknown_key", "gas.viscocity=1e-5", "gas.viscocity: unknown key; did you mean 'gas.viscosity'?"},
         BadScene{"list_entry", "particles.list.1.diameter=-0.006", "particles.list[1].diameter: -0.006 is out of range; allowed (0, 10] m"},
-        BadScene{"time_step", "dem.time_step=1e-4", "dem.time_step: 0.0001 s resolves the contact time"},
+        BadScene{"time_step", "dem.time_step=1e-4", "dem.time_step: 0.0001 s exceeds the stable step of a dense packing"},
         BadScene{"drag_law", "coupling.drag_law=stokes", "coupling.drag_law: 'stokes' is not one of"}),
     [](const testing::TestParamInfo<BadScene>& i) { return std::string(i.param.what); });
 
