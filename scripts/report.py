@@ -41,6 +41,12 @@ def main():
     share = s.get("wall_share", {})
     if share:
         print("  wall time share: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in share.items()))
+    if "bulk_packing_fraction" in s and s.get("bed_height", 0) > 0:
+        print(f"  bed: height {s['bed_height']:.4f} m, bulk packing fraction {s['bulk_packing_fraction']:.4f}, "
+              f"{s['mean_contacts']:.2f} contacts per particle, rms speed {s['rms_speed']:.2g} m/s"
+              + (f", settled: {s['settled']}" if "settled" in s else ""))
+    if "dpdy_mean" in s:
+        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m")
     g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
     gas = s.get("gas", {})
     for pid, t in s.get("tracked", {}).items():
