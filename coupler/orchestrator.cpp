@@ -215,6 +215,7 @@ void Orchestrator::send_setup() {
 
   const Envelope st = await(dem_, Envelope::kState, 0);
   take_state(st.state(), true);
+  initial_bed_height_ = st.state().bed_height();
   volume_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     volume_[i] = 4.0 / 3.0 * std::numbers::pi * std::pow(radius_[i], 3);
@@ -305,6 +306,17 @@ double Orchestrator::plane_pressure(double y) const {
       sum += (1.0 - w) * pressure_[a] + w * pressure_[b];
     }
   return sum / (static_cast<double>(c[0]) * c[2]);
+}
+
+double Orchestrator::slab_porosity() const {
+  // Particles by centre: a slab many diameters thick makes the centre rule exact to the
+  // few grains that straddle its two faces.
+  const double lo = scene_.measure.probe_low, hi = scene_.measure.probe_high;
+  double solid = 0.0;
+  for (std::size_t i = 0; i < position_.size(); ++i)
+    if (position_[i].y >= lo && position_[i].y < hi) solid += volume_[i];
+  const double area = (scene_.box_hi.x - scene_.box_lo.x) * (scene_.box_hi.z - scene_.box_lo.z);
+  return 1.0 - solid / (area * (hi - lo));
 }
 
 double Orchestrator::rms_speed() const {
@@ -407,6 +419,8 @@ void Orchestrator::record_series() {
     const double g = -(plane_pressure(scene_.measure.probe_high) - plane_pressure(scene_.measure.probe_low)) /
                      (scene_.measure.probe_high - scene_.measure.probe_low);
     out_->append("bed_pressure_gradient", g);
+    out_->append("bed_porosity", slab_porosity());
+    slab_porosity_.push_back(slab_porosity());
     dpdy_.push_back(g);
     dpdy_time_.push_back(time_.seconds(tick_));
   }
@@ -505,6 +519,11 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
       if (dpdy_time_[k] >= half) sum2 += (dpdy_[k] - mean) * (dpdy_[k] - mean);
     j.set("dpdy_mean", mean);
     j.set("dpdy_std", count > 1 ? std::sqrt(sum2 / static_cast<double>(count - 1)) : 0.0);
+    double eps = 0.0;
+    for (std::size_t k = 0; k < dpdy_.size(); ++k)
+      if (dpdy_time_[k] >= half) eps += slab_porosity_[k];
+    j.set("bed_porosity", count ? eps / static_cast<double>(count) : 0.0);
+    j.set("bed_height_growth", last_state_.bed_height() - initial_bed_height_);
   }
   plumbing::Json& share = j.object("wall_share");
   if (wall > 0) {

@@ -60,6 +60,8 @@ class Orchestrator {
   /// the two layers of cell centres around it).
   double plane_pressure(double y) const;
   double rms_speed() const;
+  /// Porosity of the slab between the two pressure probes, from the particles [-].
+  double slab_porosity() const;
   void print_progress(bool final);
   void write_summary(const std::string& status, const std::string& error);
   void stop_services(const std::string& reason);
@@ -114,10 +116,10 @@ class Orchestrator {
   Clock::time_point start_, last_progress_;
   double coupler_seconds_ = 0.0, output_seconds_ = 0.0;
   std::size_t coupling_steps_ = 0;
-  double total_mass_ = 0.0;
+  double total_mass_ = 0.0, initial_bed_height_ = 0.0;
   bool settled_ = false;
   std::vector<double> dpdy_;  ///< bed pressure gradient per coupling step [Pa/m]
-  std::vector<double> dpdy_time_;
+  std::vector<double> dpdy_time_, slab_porosity_;
 };
 
 }  // namespace cgc::coupler

@@ -171,8 +171,11 @@ Scene read(SceneReader& r) {
     const std::size_t listed = s.particles_file.empty() ? r.count("particles.list") : 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
       const ParticleSpec& ps = s.particles[i];
+      // A saved bed's particles may press into the walls by their contact overlap: only
+      // their centres must be inside. New particles must fit entirely.
+      const double margin = s.particles_file.empty() ? 0.5 * ps.diameter : 0.0;
       for (int k = 0; k < 3; ++k)
-        if (ps.position[k] - 0.5 * ps.diameter < s.box_lo[k] || ps.position[k] + 0.5 * ps.diameter > s.box_hi[k])
+        if (ps.position[k] - margin < s.box_lo[k] || ps.position[k] + margin > s.box_hi[k])
           throw InputError(!s.particles_file.empty() ? "particles.file"
                            : i < listed ? "particles.list[" + std::to_string(i) + "].position"
                                         : "particles.fill.region",
