@@ -523,6 +523,15 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
     for (std::size_t k = 0; k < dpdy_.size(); ++k)
       if (dpdy_time_[k] >= half) eps += slab_porosity_[k];
     j.set("bed_porosity", count ? eps / static_cast<double>(count) : 0.0);
+    j.set("initial_bed_porosity", slab_porosity_.front());
+    j.set("inflow_velocity", scene_.gas.inflow_velocity);
+    double d_fine = 0.0, rho = 0.0;  // the bed's represented diameter and density (means)
+    for (std::size_t i = 0; i < grain_.size(); ++i) {
+      d_fine += grain_[i].d_fine;
+      rho += scene_.particles[i].density;
+    }
+    j.set("fine_diameter", d_fine / static_cast<double>(grain_.size()));
+    j.set("particle_density", rho / static_cast<double>(grain_.size()));
     j.set("bed_height_growth", last_state_.bed_height() - initial_bed_height_);
   }
   plumbing::Json& share = j.object("wall_share");

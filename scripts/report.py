@@ -46,7 +46,16 @@ def main():
               f"{s['mean_contacts']:.2f} contacts per particle, rms speed {s['rms_speed']:.2g} m/s"
               + (f", settled: {s['settled']}" if "settled" in s else ""))
     if "dpdy_mean" in s:
-        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m")
+        eps, d, v0 = s["bed_porosity"], s["fine_diameter"], s["inflow_velocity"]
+        rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
+        g0 = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+        ergun = (rho_g * v0 * v0 / d) * ((1 - eps) / eps ** 3) * (150 * eta * (1 - eps) / (rho_g * v0 * d) + 1.75) if v0 > 0 else 0.0
+        # Lift-off when the gradient carries the weight of the bed as packed (PAPER.md §4).
+        weight = (1 - s["initial_bed_porosity"]) * (s["particle_density"] - rho_g) * g0
+        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m at v0 = {v0:g} m/s;"
+              f" Ergun {ergun:.5g} Pa/m (d = {1e3 * d:.3g} mm, eps = {eps:.4f}), bed weight {weight:.5g} Pa/m"
+              f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
+              f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm")
     g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
     gas = s.get("gas", {})
     for pid, t in s.get("tracked", {}).items():
