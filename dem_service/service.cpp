@@ -69,7 +69,7 @@ void DemService::fill_state(Envelope& answer, bool with_radii) const {
   st->set_kinetic_energy(diag.kinetic_energy);
   st->set_max_overlap_ratio(diag.max_overlap_ratio);
   st->set_mean_contacts(diag.mean_contacts);
-  const dem::BedSummary bed = dem::measure_bed(*solver_);
+  const dem::BedSummary bed = dem::measure_bed(*solver_, diag);
   st->set_bed_height(bed.bed_height);
   st->set_bulk_packing_fraction(bed.bulk_packing);
   st->set_steps_done(solver_->steps_done());

@@ -49,11 +49,12 @@ SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
   return result;
 }
 
-BedSummary measure_bed(const Solver& solver) {
+BedSummary measure_bed(const Solver& solver) { return measure_bed(solver, solver.diagnostics()); }
+
+BedSummary measure_bed(const Solver& solver, const Diagnostics& d) {
   BedSummary s;
   const Walls& box = solver.params().walls;
   const std::vector<double> r = solver.radii();
-  const Diagnostics d = solver.diagnostics();
   s.particles = r.size();
   for (double ri : r) s.particle_volume += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
   s.floor = box.lo.y;

@@ -55,6 +55,8 @@ struct BedSummary {
 
 /// Measures the bed in `solver`'s box.
 BedSummary measure_bed(const Solver& solver);
+/// The same from diagnostics already taken of `solver` (saves computing them twice).
+BedSummary measure_bed(const Solver& solver, const Diagnostics& diagnostics);
 
 /// The free-surface height [m, absolute y] of particles (centres `x`, radii `r`) in the
 /// x-z extent of `box` (see the file comment); `column` [m] is the column width. 0 when

@@ -1,23 +1,18 @@
-#include <cmath>
-#include <numbers>
-
+// The closed forms of the linear spring-dashpot (PAPER.md §2) live in
+// core/spring_dashpot.hpp, shared with the coupler; these are dem_core's names for them.
+#include "core/spring_dashpot.hpp"
 #include "dem/contact.hpp"
 
 namespace cgc::dem {
 
-double damping_ratio(double restitution) {
-  const double le = std::log(restitution);
-  return -le / std::sqrt(std::numbers::pi * std::numbers::pi + le * le);
-}
+double damping_ratio(double restitution) { return cgc::damping_ratio(restitution); }
 
 double normal_damping(const ContactParams& c, double m_eff) {
-  return 2.0 * damping_ratio(c.restitution) * std::sqrt(c.k_n * m_eff);
+  return cgc::damping_coefficient(c.k_n, c.restitution, m_eff);
 }
 
 double contact_time(const ContactParams& c, double m_eff) {
-  const double zeta = damping_ratio(c.restitution);
-  const double omega0 = std::sqrt(c.k_n / m_eff);
-  return std::numbers::pi / (omega0 * std::sqrt(1.0 - zeta * zeta));
+  return cgc::contact_time(c.k_n, c.restitution, m_eff);
 }
 
 }  // namespace cgc::dem

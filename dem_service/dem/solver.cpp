@@ -410,6 +410,7 @@ void Solver::set_linearised_drag(const std::vector<double>& beta,
 }
 
 void Solver::advance(Tick steps) {
+  CGC_ASSERT(steps >= 0, "advance() takes a number of steps >= 0");
   Impl& s = *impl_;
   s.nt = thread_count(params_, n_);
   const double trigger = 0.25 * s.skin * s.skin;  // (skin / 2)^2

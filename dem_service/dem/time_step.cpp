@@ -30,7 +30,10 @@ double stable_time_step(const ContactParams& c, const std::vector<Particle>& par
   // The scheme of solver.cpp (velocity Verlet, dashpot fed the predicted velocity
   // v_n + dt a_n) on x'' = -omega^2 x - 2 zeta omega x' loses stability through the
   // eigenvalue -1 of its (x, v, a) map, at omega dt = 2 (sqrt(1 + 4 zeta^2) - 2 zeta)
-  // (1.316 for e = 0.5; checked against the map's spectral radius numerically).
+  // (1.316 for e = 0.5; checked against the map's spectral radius numerically). With
+  // tau = omega dt: the eigenvector of -1 has v = 0 (from the velocity update) and
+  // x = -tau^2 a / 4 (from the position update), and the acceleration update then gives
+  // tau^2 / 4 + 2 zeta tau - 1 = 0.
   // The closed form lives in core/spring_dashpot.hpp, shared with the coupler's choice
   // of the step.
   return cgc::stable_time_step(c.k_n, c.k_t_ratio, c.restitution, lightest_mass(particles, "stable_time_step"));
