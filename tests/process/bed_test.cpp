@@ -83,14 +83,15 @@ TEST_F(FluidisedBed, BelowLiftOffTheGradientFollowsErgun) {
   EXPECT_LT(summary_number(s, "worst_solid_volume_residual"), 1e-12) << s;
 }
 
-TEST_F(FluidisedBed, WellAboveLiftOffTheGradientCarriesTheBedWeight) {
-  // v0 = 2.0 m/s, 1.5 x lift-off: the bed lifts and slugs (the gradient swings between
-  // about 0.2 and 1.5 times the weight with a period near 0.3 s in this 10 cm box), and
-  // on average the gas carries the bed's weight, (1 - eps)(rho_s - rho_g) g with eps the
+TEST_F(FluidisedBed, AboveLiftOffTheGradientCarriesTheBedWeight) {
+  // v0 = 1.6 m/s, 1.2 x lift-off: the bed expands by 2-5 cm and slugs, the gradient
+  // swinging between about 0.6 and 1.4 times the weight with a period near 0.4 s; on
+  // average the gas carries the bed's weight, (1 - eps)(rho_s - rho_g) g with eps the
   // porosity of the bed as packed (PAPER.md §4). The mean is over the second half of a
-  // 1 s run, about 1.7 slug periods. 15%: the bound of the issue for this fluctuating
-  // mean.
-  const std::string s = run_bed("high", 2.0, 1.0);
+  // 1 s run. 15%: the bound of the issue for this fluctuating mean. (At 2 m/s the whole
+  // bed is blown up as one plug against the lid of the 0.3 m box, and the probes then
+  // sit in the dilute rain below it: docs/RESULTS.md.)
+  const std::string s = run_bed("high", 1.6, 1.0);
   const double eps = summary_number(s, "initial_bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
   const double weight = (1.0 - eps) * (kRhoS - kRhoG) * kG;
   RecordProperty("dpdy", std::to_string(dpdy));
