@@ -155,13 +155,17 @@ void Orchestrator::handshake() {
 
 void Orchestrator::send_setup() {
   const std::size_t n = scene_.particles.size();
+  // What both services get: the time base, the scene's hash, how long to wait for us.
+  auto setup_for = [&](Envelope& e) {
+    wire::Setup* s = e.mutable_setup();
+    s->set_tick_seconds(time_.dt);
+    s->set_ticks_per_step(time_.ticks_per_coupling);
+    s->set_scene_hash(scene_.hash);
+    s->set_receive_timeout_seconds(scene_.run.step_timeout + 10.0);
+    return s;
+  };
   Envelope e;
-  wire::Setup* s = e.mutable_setup();
-  s->set_tick_seconds(time_.dt);
-  s->set_ticks_per_step(time_.ticks_per_coupling);
-  s->set_scene_hash(scene_.hash);
-  s->set_receive_timeout_seconds(scene_.run.step_timeout + 10.0);
-  wire::DemSetup* d = s->mutable_dem();
+  wire::DemSetup* d = setup_for(e)->mutable_dem();
   set_vec(d->mutable_gravity(), scene_.dem.gravity);
   d->set_k_n(scene_.dem.k_n);
   d->set_restitution(scene_.dem.restitution);
@@ -185,12 +189,7 @@ void Orchestrator::send_setup() {
 
   if (fluid_.needed) {
     Envelope f;
-    wire::Setup* fs = f.mutable_setup();
-    fs->set_tick_seconds(time_.dt);
-    fs->set_ticks_per_step(time_.ticks_per_coupling);
-    fs->set_scene_hash(scene_.hash);
-    fs->set_receive_timeout_seconds(scene_.run.step_timeout + 10.0);
-    wire::FluidSetup* fl = fs->mutable_fluid();
+    wire::FluidSetup* fl = setup_for(f)->mutable_fluid();
     fl->set_model(scene_.fluid.model);
     fl->set_nx(scene_.fluid.cells[0]);
     fl->set_ny(scene_.fluid.cells[1]);
@@ -419,8 +418,9 @@ void Orchestrator::record_series() {
     const double g = -(plane_pressure(scene_.measure.probe_high) - plane_pressure(scene_.measure.probe_low)) /
                      (scene_.measure.probe_high - scene_.measure.probe_low);
     out_->append("bed_pressure_gradient", g);
-    out_->append("bed_porosity", slab_porosity());
-    slab_porosity_.push_back(slab_porosity());
+    const double eps = slab_porosity();
+    out_->append("bed_porosity", eps);
+    slab_porosity_.push_back(eps);
     dpdy_.push_back(g);
     dpdy_time_.push_back(time_.seconds(tick_));
   }

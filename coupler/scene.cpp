@@ -31,10 +31,6 @@ std::string fnv1a_hex(const std::string& s) {
 }
 
 std::array<int, 3> cell_counts(SceneReader& r) {
-  if (r.describing()) {
-    r.numbers({"fluid.cells", std::vector<double>{1, 1, 1}, 1, 1e4, 3, 3, "", "gas cells along x, y, z"});
-    return {1, 1, 1};
-  }
   const std::vector<double> c = r.numbers({"fluid.cells", std::vector<double>{1, 1, 1}, 1, 1e4, 3, 3, "",
                                            "gas cells along x, y, z"});
   std::array<int, 3> out{};

@@ -67,6 +67,22 @@ std::string shown(const YAML::Node& n) {
   return "nothing";
 }
 
+/// A scalar as a double, or an InputError at `path` saying `expected` was wanted.
+double as_number(const YAML::Node& n, const std::string& path, const char* expected) {
+  try {
+    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(path, std::string("expected ") + expected + ", got " + shown(n));
+  }
+}
+
+bool absent(const YAML::Node& n) { return !n || n.IsNull(); }
+
+[[noreturn]] void missing(const std::string& path, const char* doc) {
+  throw InputError(path, std::string("missing (required: ") + doc + ")");
+}
+
 }  // namespace
 
 SceneReader::SceneReader(YAML::Node root, bool describe)
@@ -130,19 +146,13 @@ double SceneReader::number(const NumberSpec& s) {
           s.unit, s.doc);
   const YAML::Node n = find(s.key);
   const std::string p = path(s.key);
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (s.def) return *s.def;
     if (describe_) return s.min_open || std::isinf(s.min) ? 1.0 : s.min;
-    throw InputError(p, std::string("missing (required: ") + s.doc + ")");
+    missing(p, s.doc);
   }
   used_->insert(p);
-  double v = 0.0;
-  try {
-    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(p, "expected a number, got " + shown(n));
-  }
+  const double v = as_number(n, p, "a number");
   const bool below = s.min_open ? !(v > s.min) : !(v >= s.min);
   if (below || !(v <= s.max) || std::isnan(v))
     throw InputError(p, fmt(v) + " is out of range; allowed " + range_text(s.min, s.max, s.min_open) +
@@ -155,19 +165,13 @@ long long SceneReader::integer(const IntegerSpec& s) {
           "[" + std::to_string(s.min) + ", " + std::to_string(s.max) + "]", "", s.doc);
   const YAML::Node n = find(s.key);
   const std::string p = path(s.key);
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (s.def) return *s.def;
     if (describe_) return std::max(s.min, 1LL);
-    throw InputError(p, std::string("missing (required: ") + s.doc + ")");
+    missing(p, s.doc);
   }
   used_->insert(p);
-  double v = 0.0;
-  try {
-    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(p, "expected an integer, got " + shown(n));
-  }
+  const double v = as_number(n, p, "an integer");
   if (v != std::floor(v)) throw InputError(p, "expected an integer, got " + shown(n));
   if (v < static_cast<double>(s.min) || v > static_cast<double>(s.max))
     throw InputError(p, fmt(v) + " is out of range; allowed [" + std::to_string(s.min) + ", " +
@@ -181,10 +185,10 @@ std::string SceneReader::text(const TextSpec& s) {
   declare(s.key, "text", s.def ? *s.def : "required", choices, "", s.doc);
   const YAML::Node n = find(s.key);
   const std::string p = path(s.key);
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (s.def) return *s.def;
     if (describe_) return s.choices.empty() ? "" : s.choices.front();
-    throw InputError(p, std::string("missing (required: ") + s.doc + ")");
+    missing(p, s.doc);
   }
   used_->insert(p);
   if (!n.IsScalar()) throw InputError(p, "expected text, got " + shown(n));
@@ -199,10 +203,10 @@ bool SceneReader::boolean(const BoolSpec& s) {
           s.doc);
   const YAML::Node n = find(s.key);
   const std::string p = path(s.key);
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (s.def) return *s.def;
     if (describe_) return false;
-    throw InputError(p, std::string("missing (required: ") + s.doc + ")");
+    missing(p, s.doc);
   }
   used_->insert(p);
   try {
@@ -223,10 +227,10 @@ std::vector<double> SceneReader::numbers(const NumbersSpec& s) {
   declare(s.key, "list of numbers", def, "each in " + range_text(s.min, s.max, false), s.unit, s.doc);
   const YAML::Node n = find(s.key);
   const std::string p = path(s.key);
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (s.def) return *s.def;
     if (describe_) return std::vector<double>(s.min_size, 0.0);
-    throw InputError(p, std::string("missing (required: ") + s.doc + ")");
+    missing(p, s.doc);
   }
   used_->insert(p);
   if (!n.IsSequence()) throw InputError(p, "expected a list of numbers, got " + shown(n));
@@ -241,13 +245,7 @@ std::vector<double> SceneReader::numbers(const NumbersSpec& s) {
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string pi = p + "[" + std::to_string(i) + "]";
-    double v = 0.0;
-    try {
-      if (!n[i].IsScalar()) throw YAML::BadConversion(n[i].Mark());
-      v = n[i].as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError(pi, "expected a number, got " + shown(n[i]));
-    }
+    const double v = as_number(n[i], pi, "a number");
     if (!(v >= s.min && v <= s.max))
       throw InputError(pi, fmt(v) + " is out of range; allowed " + range_text(s.min, s.max, false) +
                                (*s.unit ? std::string(" ") + s.unit : ""));
@@ -275,9 +273,9 @@ std::size_t SceneReader::records(const char* key, std::size_t min_items, const c
     item(sub, 0);
     return 0;
   }
-  if (!n || n.IsNull()) {
+  if (absent(n)) {
     if (min_items == 0) return 0;
-    throw InputError(p, std::string("missing (required: ") + doc + ")");
+    missing(p, doc);
   }
   if (!n.IsSequence()) throw InputError(p, "expected a list of entries, got " + shown(n));
   if (n.size() < min_items)

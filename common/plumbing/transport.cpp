@@ -53,6 +53,20 @@ MonitorEvent read_event(zmq::socket_t& monitor) {
   return ev;
 }
 
+/// Which of a socket and its monitor is readable first, by `end`.
+enum class Ready { kSocket, kMonitor, kTimeout };
+
+Ready wait_readable(zmq::socket_t& socket, zmq::socket_t& monitor, Clock::time_point end) {
+  for (;;) {
+    const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
+    zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}, {monitor.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 2, std::max(left, Millis(0)));
+    if (items[0].revents & ZMQ_POLLIN) return Ready::kSocket;  // messages before events
+    if (items[1].revents & ZMQ_POLLIN) return Ready::kMonitor;
+    if (Clock::now() >= end) return Ready::kTimeout;
+  }
+}
+
 /// Serialises straight into the ZeroMQ frame (one copy).
 zmq::message_t encode(const Envelope& e) {
   zmq::message_t msg(e.ByteSizeLong());
@@ -62,6 +76,17 @@ zmq::message_t encode(const Envelope& e) {
 }
 
 /// Decodes and checks version and sequence; fills `in` (kMessage or kInvalid).
+void decode(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& in);
+
+/// decode() with the traffic counted.
+void decode_counted(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& in, TrafficStats& stats) {
+  const auto t0 = Clock::now();
+  decode(msg, last_sequence, in);
+  stats.messages_received++;
+  stats.bytes_received += msg.size();
+  stats.decode_seconds += seconds_since(t0);
+}
+
 void decode(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& in) {
   if (!in.envelope.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
     in.kind = Incoming::Kind::kInvalid;
@@ -154,46 +179,39 @@ Incoming CouplerSocket::receive(Millis deadline) {
   const auto end = Clock::now() + deadline;
   Incoming in;
   for (;;) {
-    const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
-    zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
-                               {monitor_->handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items, 2, std::max(left, Millis(0)));
-    if (items[0].revents & ZMQ_POLLIN) {
-      zmq::message_t id, body;
-      (void)socket_->recv(id);
-      if (!id.more()) continue;  // malformed: ROUTER always prefixes the routing id
-      (void)socket_->recv(body);
-      while (body.more()) {  // extra frames are not part of the protocol: drop them
-        zmq::message_t extra;
-        (void)socket_->recv(extra);
-      }
-      const auto t0 = Clock::now();
-      in.peer = id.to_string();
+    switch (wait_readable(*socket_, *monitor_, end)) {
+      case Ready::kSocket: {
+        zmq::message_t id, body;
+        (void)socket_->recv(id);
+        if (!id.more()) continue;  // malformed: ROUTER always prefixes the routing id
+        (void)socket_->recv(body);
+        while (body.more()) {  // extra frames are not part of the protocol: drop them
+          zmq::message_t extra;
+          (void)socket_->recv(extra);
+        }
+        in.peer = id.to_string();
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-      peer_of_fd_[zmq_msg_get(body.handle(), ZMQ_SRCFD)] = in.peer;
+        peer_of_fd_[zmq_msg_get(body.handle(), ZMQ_SRCFD)] = in.peer;  // to name a drop
 #pragma GCC diagnostic pop
-      decode(body, received_[in.peer], in);
-      stats_.messages_received++;
-      stats_.bytes_received += body.size();
-      stats_.decode_seconds += seconds_since(t0);
-      return in;
-    }
-    if (items[1].revents & ZMQ_POLLIN) {
-      const MonitorEvent ev = read_event(*monitor_);
-      auto it = peer_of_fd_.find(ev.value);
-      if (ev.event == ZMQ_EVENT_DISCONNECTED && it != peer_of_fd_.end()) {
-        in.kind = Incoming::Kind::kPeerLost;
-        in.peer = it->second;
-        in.detail = "connection closed";
-        peer_of_fd_.erase(it);
+        decode_counted(body, received_[in.peer], in, stats_);
         return in;
       }
-      continue;
-    }
-    if (Clock::now() >= end) {
-      in.kind = Incoming::Kind::kTimeout;
-      return in;
+      case Ready::kMonitor: {
+        const MonitorEvent ev = read_event(*monitor_);
+        auto it = peer_of_fd_.find(ev.value);
+        if (ev.event == ZMQ_EVENT_DISCONNECTED && it != peer_of_fd_.end()) {
+          in.kind = Incoming::Kind::kPeerLost;
+          in.peer = it->second;
+          in.detail = "connection closed";
+          peer_of_fd_.erase(it);
+          return in;
+        }
+        continue;
+      }
+      case Ready::kTimeout:
+        in.kind = Incoming::Kind::kTimeout;
+        return in;
     }
   }
 }
@@ -236,33 +254,26 @@ Incoming ServiceSocket::receive(Millis deadline) {
   Incoming in;
   in.peer = "coupler";
   for (;;) {
-    const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
-    zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
-                               {monitor_->handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items, 2, std::max(left, Millis(0)));
-    if (items[0].revents & ZMQ_POLLIN) {
-      zmq::message_t body;
-      (void)socket_->recv(body);
-      const auto t0 = Clock::now();
-      decode(body, received_, in);
-      stats_.messages_received++;
-      stats_.bytes_received += body.size();
-      stats_.decode_seconds += seconds_since(t0);
-      return in;
-    }
-    if (items[1].revents & ZMQ_POLLIN) {
-      const MonitorEvent ev = read_event(*monitor_);
-      if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
-      if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
-        in.kind = Incoming::Kind::kPeerLost;
-        in.detail = "connection to the coupler closed";
+    switch (wait_readable(*socket_, *monitor_, end)) {
+      case Ready::kSocket: {
+        zmq::message_t body;
+        (void)socket_->recv(body);
+        decode_counted(body, received_, in, stats_);
         return in;
       }
-      continue;
-    }
-    if (Clock::now() >= end) {
-      in.kind = Incoming::Kind::kTimeout;
-      return in;
+      case Ready::kMonitor: {
+        const MonitorEvent ev = read_event(*monitor_);
+        if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
+        if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
+          in.kind = Incoming::Kind::kPeerLost;
+          in.detail = "connection to the coupler closed";
+          return in;
+        }
+        continue;
+      }
+      case Ready::kTimeout:
+        in.kind = Incoming::Kind::kTimeout;
+        return in;
     }
   }
 }

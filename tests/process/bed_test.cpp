@@ -27,77 +27,64 @@ double ergun(double v0, double eps) {
          (150.0 * kEta * (1.0 - eps) / (kRhoG * v0 * kD) + 1.75);
 }
 
-class FluidisedBed : public testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(fresh_dir("bed6"));
-    const Finished f = run_command(run_script() + " " + scene_path("settle_6mm.yaml") + " --out " + *dir_ + "/settle", 900);
-    settle_status_ = f.status;
-    settle_output_ = new std::string(f.output);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    delete settle_output_;
-  }
-  /// Runs bed_6mm from the settled bed; returns summary.json.
-  std::string run_bed(const std::string& name, double v0, double duration) {
-    EXPECT_EQ(settle_status_, 0) << *settle_output_;
-    const std::string out = *dir_ + "/" + name;
-    const Finished f = run_command(run_script() + " " + scene_path("bed_6mm.yaml") + " --out " + out +
-                                       " --set particles.file=" + *dir_ + "/settle/bed.h5 --set gas.inflow_velocity=" +
-                                       std::to_string(v0) + " --set run.duration=" + std::to_string(duration),
-                                   900);
-    EXPECT_EQ(f.status, 0) << f.output;
-    return read_file(out + "/summary.json");
-  }
-  static std::string* dir_;
-  static std::string* settle_output_;
-  static int settle_status_;
-};
-std::string* FluidisedBed::dir_ = nullptr;
-std::string* FluidisedBed::settle_output_ = nullptr;
-int FluidisedBed::settle_status_ = -1;
-
-TEST_F(FluidisedBed, SettledBedHasThePapersPacking) {
-  ASSERT_EQ(settle_status_, 0) << *settle_output_;
-  const std::string s = read_file(*dir_ + "/settle/summary.json");
-  // PAPER.md Table 2: bulk packing 0.587 for the 6 mm bed, bed filled to about 0.2 m.
-  EXPECT_NEAR(summary_number(s, "bulk_packing_fraction"), 0.587, 0.02) << s;
-  EXPECT_NEAR(summary_number(s, "bed_height"), 0.20, 0.01) << s;
-  EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
+/// Runs bed_6mm from the settled bed in `dir`; returns summary.json.
+std::string run_bed(const std::string& dir, const std::string& name, double v0, double duration) {
+  const std::string out = dir + "/" + name;
+  const Finished f = run_command(run_script() + " " + scene_path("bed_6mm.yaml") + " --out " + out +
+                                     " --set particles.file=" + dir + "/settle/bed.h5 --set gas.inflow_velocity=" +
+                                     std::to_string(v0) + " --set run.duration=" + std::to_string(duration),
+                                 900);
+  EXPECT_EQ(f.status, 0) << f.output;
+  return read_file(out + "/summary.json");
 }
 
-TEST_F(FluidisedBed, BelowLiftOffTheGradientFollowsErgun) {
-  // v0 = 0.6 m/s is 0.45 of the lift-off velocity (1.34 m/s at eps = 0.413): a fixed bed.
-  // The gas settles to its steady state within a few relaxation times eps rho_g / beta
-  // (~3e-4 s), so 0.05 s is ample. 10%: the bound of the issue; Di Felice's drag itself
-  // departs from Ergun by 4-9% at eps 0.41 (tests/coupling/test_ergun.cpp).
-  const std::string s = run_bed("low", 0.6, 0.05);
-  const double eps = summary_number(s, "bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
-  ASSERT_GT(eps, 0.35);
-  ASSERT_LT(eps, 0.45);
-  RecordProperty("dpdy", std::to_string(dpdy));
-  RecordProperty("ergun", std::to_string(ergun(0.6, eps)));
-  EXPECT_NEAR(dpdy / ergun(0.6, eps), 1.0, 0.10) << s;
-  EXPECT_LT(summary_number(s, "worst_momentum_residual"), 1e-12) << s;
-  EXPECT_LT(summary_number(s, "worst_solid_volume_residual"), 1e-12) << s;
-}
-
-TEST_F(FluidisedBed, AboveLiftOffTheGradientCarriesTheBedWeight) {
-  // v0 = 1.6 m/s, 1.2 x lift-off: the bed expands by 2-5 cm and slugs, the gradient
-  // swinging between about 0.6 and 1.4 times the weight with a period near 0.4 s; on
-  // average the gas carries the bed's weight, (1 - eps)(rho_s - rho_g) g with eps the
-  // porosity of the bed as packed (PAPER.md §4). The mean is over the second half of a
-  // 1 s run. 15%: the bound of the issue for this fluctuating mean. (At 2 m/s the whole
-  // bed is blown up as one plug against the lid of the 0.3 m box, and the probes then
-  // sit in the dilute rain below it: docs/RESULTS.md.)
-  const std::string s = run_bed("high", 1.6, 1.0);
-  const double eps = summary_number(s, "initial_bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
-  const double weight = (1.0 - eps) * (kRhoS - kRhoG) * kG;
-  RecordProperty("dpdy", std::to_string(dpdy));
-  RecordProperty("bed_weight", std::to_string(weight));
-  EXPECT_NEAR(dpdy / weight, 1.0, 0.15) << s;
-  EXPECT_GT(summary_number(s, "bed_height_growth"), 0.0) << s;  // it lifted
+// One test, so that the bed is settled once (each ctest test is its own process).
+TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
+  const std::string dir = fresh_dir("bed6");
+  {
+    SCOPED_TRACE("settling the 6 mm bed");
+    const Finished f = run_command(run_script() + " " + scene_path("settle_6mm.yaml") + " --out " + dir + "/settle", 900);
+    ASSERT_EQ(f.status, 0) << f.output;
+    const std::string s = read_file(dir + "/settle/summary.json");
+    // PAPER.md Table 2: bulk packing 0.587 for the 6 mm bed, bed filled to about 0.2 m.
+    EXPECT_NEAR(summary_number(s, "bulk_packing_fraction"), 0.587, 0.02) << s;
+    EXPECT_NEAR(summary_number(s, "bed_height"), 0.20, 0.01) << s;
+    EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
+  }
+  {
+    SCOPED_TRACE("below lift-off");
+    // v0 = 0.6 m/s is 0.45 of the lift-off velocity (1.34 m/s at eps = 0.413): a fixed
+    // bed. The gas settles to its steady state within a few relaxation times
+    // eps rho_g / beta (~3e-4 s), so 0.05 s is ample. 10%: the bound of the issue; Di
+    // Felice's drag itself departs from Ergun by 4-9% at eps 0.41
+    // (tests/coupling/test_ergun.cpp).
+    const std::string s = run_bed(dir, "low", 0.6, 0.05);
+    const double eps = summary_number(s, "bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
+    ASSERT_GT(eps, 0.35);
+    ASSERT_LT(eps, 0.45);
+    RecordProperty("dpdy_low", std::to_string(dpdy));
+    RecordProperty("ergun_low", std::to_string(ergun(0.6, eps)));
+    EXPECT_NEAR(dpdy / ergun(0.6, eps), 1.0, 0.10) << s;
+    EXPECT_LT(summary_number(s, "worst_momentum_residual"), 1e-12) << s;
+    EXPECT_LT(summary_number(s, "worst_solid_volume_residual"), 1e-12) << s;
+  }
+  {
+    SCOPED_TRACE("above lift-off");
+    // v0 = 1.6 m/s, 1.2 x lift-off: the bed expands by 2-5 cm and slugs, the gradient
+    // swinging between about 0.6 and 1.4 times the weight with a period near 0.4 s; on
+    // average the gas carries the bed's weight, (1 - eps)(rho_s - rho_g) g with eps the
+    // porosity of the bed as packed (PAPER.md §4). The mean is over the second half of a
+    // 1 s run. 15%: the bound of the issue for this fluctuating mean. (At 2 m/s the
+    // whole bed is blown up as one plug against the lid of the 0.3 m box, and the probes
+    // then sit in the dilute rain below it: docs/RESULTS.md.)
+    const std::string s = run_bed(dir, "high", 1.6, 1.0);
+    const double eps = summary_number(s, "initial_bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
+    const double weight = (1.0 - eps) * (kRhoS - kRhoG) * kG;
+    RecordProperty("dpdy_high", std::to_string(dpdy));
+    RecordProperty("bed_weight", std::to_string(weight));
+    EXPECT_NEAR(dpdy / weight, 1.0, 0.15) << s;
+    EXPECT_GT(summary_number(s, "bed_height_growth"), 0.0) << s;  // it lifted
+  }
 }
 
 }  // namespace
