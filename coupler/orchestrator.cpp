@@ -367,11 +367,20 @@ void Orchestrator::send_forces_and_advance(Tick next) {
     const coupling::ParticleForces& pf =
         force_model_->forces(particle_set(), {gas_velocity_, pressure_gradient_}, coupling::DragUpdate::kFrozen);
     force_ = pf.total;
-    if (scene_.coupling.scheme == "serial")
+    // Exact only when the DEM holds the drag the gas felt (serial, frozen beta, no
+    // re-evaluation during the substeps).
+    if (scene_.coupling.scheme == "serial" && !scene_.coupling.linearised_drag)
       worst_momentum_residual_ = std::max(worst_momentum_residual_, force_model_->conservation().momentum_residual);
     Envelope fe;
     fe.set_sim_tick(tick_);
-    plumbing::put(force_, fe.mutable_forces()->mutable_force());
+    wire::Forces* wf = fe.mutable_forces();
+    if (scene_.coupling.linearised_drag) {
+      plumbing::put(pf.pressure, wf->mutable_force());
+      plumbing::put(pf.beta, wf->mutable_beta());
+      plumbing::put(pf.gas_velocity, wf->mutable_gas_velocity());
+    } else {
+      plumbing::put(force_, wf->mutable_force());
+    }
     coupler_seconds_ += seconds_between(t0, Clock::now());
     send(dem_, fe);
   }

@@ -185,6 +185,8 @@ Scene read(SceneReader& r) {
                                 coupling::drag_laws().names(), "drag law"});
   s.coupling.scheme = r.text({"coupling.scheme", "serial", {"serial", "parallel"},
                               "serial: gas first, then particles with the new gas; parallel: both at once on lagged data"});
+  s.coupling.linearised_drag = r.boolean({"coupling.linearised_drag", false,
+                                          "send beta_i and u_i so the DEM re-evaluates the drag beta_i (u_i - v) at every substep"});
   std::vector<std::string> schemes = coupling::porosity_schemes().names();
   schemes.insert(schemes.begin(), "auto");
   s.coupling.porosity_scheme = r.text({"coupling.porosity_scheme", "auto", schemes,

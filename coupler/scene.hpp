@@ -64,6 +64,7 @@ struct Scene {
     double interval = 1e-3;          ///< coupling step = fluid step [s]
     std::string drag_law = "single_sphere_dalla_valle";
     std::string scheme = "serial";   ///< serial (staggered) | parallel (Jacobi)
+    bool linearised_drag = false;    ///< DEM re-evaluates beta_i (u_i - v) every substep
     std::string porosity_scheme = "auto";  ///< centre | divided | smoothed | auto
     double smoothing_length = 0.0;   ///< of the `smoothed` scheme; 0: 2.5 diameters [m]
     double porosity_floor = 0.1;     ///< lower bound of the mapped porosity (counted)

@@ -52,7 +52,14 @@ void DemService::setup(const wire::Setup& s, Envelope& answer) {
 
 void DemService::accept(const Envelope& data) {
   if (!data.has_forces()) throw RunError("dem_service takes Forces, got " + plumbing::body_name(data));
-  solver_->set_external_forces(plumbing::get_vec3(data.forces().force(), solver_->size(), "Forces.force"));
+  const cgcosim::wire::Forces& f = data.forces();
+  const std::size_t n = solver_->size();
+  solver_->set_external_forces(plumbing::get_vec3(f.force(), n, "Forces.force"));
+  if (f.beta_size() > 0)
+    solver_->set_linearised_drag(plumbing::get_scalars(f.beta(), n, "Forces.beta"),
+                                 plumbing::get_vec3(f.gas_velocity(), n, "Forces.gas_velocity"));
+  else
+    solver_->set_linearised_drag({}, {});
 }
 
 void DemService::advance(Tick from, Tick until, Envelope& answer) {

@@ -52,9 +52,9 @@ std::vector<double> ode_velocity(const std::vector<double>& times) {
   return out;
 }
 
-TEST(FallingParticle, FineAndCoarseReachTheAnalyticTerminalVelocity) {
-  const std::string dir = fresh_dir("falling_particle");
-  const Finished f = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + dir, 600);
+void check_falling(const std::string& name, const std::string& sets) {
+  const std::string dir = fresh_dir(name);
+  const Finished f = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + dir + sets, 600);
   ASSERT_EQ(f.status, 0) << f.output;
 
   const std::string h5 = dir + "/run.h5";
@@ -68,9 +68,9 @@ TEST(FallingParticle, FineAndCoarseReachTheAnalyticTerminalVelocity) {
 
   const double vt = terminal_velocity();
   const double v_fine = -fine[3 * (time.size() - 1) + 1], v_coarse = -coarse[3 * (time.size() - 1) + 1];
-  RecordProperty("terminal_velocity_analytic", std::to_string(vt));
-  RecordProperty("terminal_velocity_fine", std::to_string(v_fine));
-  RecordProperty("terminal_velocity_coarse", std::to_string(v_coarse));
+  testing::Test::RecordProperty("terminal_velocity_analytic", std::to_string(vt));
+  testing::Test::RecordProperty("terminal_velocity_fine", std::to_string(v_fine));
+  testing::Test::RecordProperty("terminal_velocity_coarse", std::to_string(v_coarse));
   // The bound: both within 0.5% of the analytic terminal velocity (~5.8 m/s).
   EXPECT_NEAR(v_fine, vt, 0.005 * vt);
   EXPECT_NEAR(v_coarse, vt, 0.005 * vt);
@@ -93,7 +93,7 @@ TEST(FallingParticle, FineAndCoarseReachTheAnalyticTerminalVelocity) {
       }
     }
   }
-  RecordProperty("worst_relative_error_vs_ode", std::to_string(worst));
+  testing::Test::RecordProperty("worst_relative_error_vs_ode", std::to_string(worst));
   // No sideways motion in still gas.
   EXPECT_EQ(fine[3 * (time.size() - 1)], 0.0);
   EXPECT_EQ(coarse[3 * (time.size() - 1) + 2], 0.0);
@@ -102,6 +102,14 @@ TEST(FallingParticle, FineAndCoarseReachTheAnalyticTerminalVelocity) {
   EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
   for (const char* key : {"wall_seconds", "sim_seconds", "particles", "dem_steps", "particle_steps_per_second", "wall_share"})
     EXPECT_NE(summary.find(std::string("\"") + key + "\""), std::string::npos) << key;
+}
+
+TEST(FallingParticle, FineAndCoarseReachTheAnalyticTerminalVelocity) { check_falling("falling_particle", ""); }
+
+// The same with the drag linearised: the DEM re-evaluates beta_i (u - v) at every substep
+// with beta_i from the start of the coupling interval (DESIGN.md step 5).
+TEST(FallingParticle, SameWithTheDragReevaluatedEverySubstep) {
+  check_falling("falling_particle_linearised", " --set coupling.linearised_drag=true");
 }
 
 }  // namespace
