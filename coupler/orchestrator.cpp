@@ -199,8 +199,14 @@ void Orchestrator::send_setup() {
     fl->set_gas_density(scene_.gas.density);
     fl->set_gas_viscosity(scene_.gas.viscosity);
     set_vec(fl->mutable_uniform_velocity(), scene_.gas.velocity);
-    fl->add_inflow_time(0.0);
-    fl->add_inflow_velocity(scene_.gas.inflow_velocity);
+    if (scene_.gas.inflow_schedule.empty()) {
+      fl->add_inflow_time(0.0);
+      fl->add_inflow_velocity(scene_.gas.inflow_velocity);
+    }
+    for (const auto& [t, v] : scene_.gas.inflow_schedule) {
+      fl->add_inflow_time(t);
+      fl->add_inflow_velocity(v);
+    }
     fl->set_pressure_tolerance(scene_.fluid.pressure_tolerance);
     fl->set_max_iterations(scene_.fluid.max_iterations);
     fl->set_threads(scene_.fluid.threads);
@@ -533,7 +539,8 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
       if (dpdy_time_[k] >= half) eps += slab_porosity_[k];
     j.set("bed_porosity", count ? eps / static_cast<double>(count) : 0.0);
     j.set("initial_bed_porosity", slab_porosity_.front());
-    j.set("inflow_velocity", scene_.gas.inflow_velocity);
+    j.set("inflow_velocity", scene_.gas.inflow_schedule.empty() ? scene_.gas.inflow_velocity
+                                                                : scene_.gas.inflow_schedule.back().second);
     double d_fine = 0.0, rho = 0.0;  // the bed's represented diameter and density (means)
     for (std::size_t i = 0; i < grain_.size(); ++i) {
       d_fine += grain_[i].d_fine;

@@ -102,6 +102,14 @@ Scene read(SceneReader& r) {
   s.gas.inflow_velocity = r.number({"gas.inflow_velocity", 0.0, 0.0, 1e3, false, "m/s",
                                     "superficial gas velocity v0 through the base"});
 
+  r.records("gas.inflow_schedule", 0, "inflow velocity against time, linear between points (replaces inflow_velocity)",
+            [&](SceneReader& p, std::size_t i) {
+              const double t = p.number({"time", std::nullopt, 0.0, 1e6, false, "s", "time of the point"});
+              const double v = p.number({"velocity", std::nullopt, 0.0, 1e3, false, "m/s", "superficial inflow velocity"});
+              if (!p.describing() && i > 0 && !(t > s.gas.inflow_schedule.back().first))
+                throw InputError("gas.inflow_schedule[" + std::to_string(i) + "].time", "times must increase");
+              s.gas.inflow_schedule.emplace_back(t, v);
+            });
   s.fluid.model = r.text({"fluid.model", "none", {}, "fluid model offered by the fluid service (`uniform`, ...); `none`: DEM only"});
   s.fluid.cells = cell_counts(r);
   s.fluid.pressure_tolerance = r.number({"fluid.pressure_tolerance", 1e-8, 0.0, 1e-1, true, "",

@@ -33,6 +33,9 @@ struct Scene {
     double viscosity = 1.8e-5;       ///< [Pa s]
     Vec3 velocity;                   ///< uniform gas velocity (model `uniform`) [m/s]
     double inflow_velocity = 0.0;    ///< superficial inflow over the base [m/s]
+    /// (time [s], superficial velocity [m/s]) points, linear between them; empty: the
+    /// constant inflow_velocity.
+    std::vector<std::pair<double, double>> inflow_schedule;
   } gas;
 
   struct Fluid {
