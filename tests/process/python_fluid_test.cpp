@@ -43,3 +43,25 @@ TEST(PythonFluidService, SameCoupledResultAsTheCppPlugFlow) {
 
 }  // namespace
 }  // namespace cgc::test
+
+namespace cgc::test {
+namespace {
+
+TEST(InflowSchedule, TheGasFollowsARampInTheScene) {
+  // gas.inflow_schedule 0 -> 2 m/s over 0.2 s, through plug_flow in a particle-free column
+  // (the two particles take 2e-5 of a cell): the interstitial gas velocity in the frames
+  // at 0.1 s and 0.2 s is the ramp's value, to round-off.
+  const std::string dir = fresh_dir("schedule");
+  const Finished f = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + dir +
+                                     " --set fluid.model=plug_flow --set run.duration=0.2 --set output.frame_interval=0.1"
+                                     " --set 'gas.inflow_schedule=[{time: 0, velocity: 0}, {time: 0.2, velocity: 2.0}]'",
+                                 120);
+  ASSERT_EQ(f.status, 0) << f.output;
+  for (int frame : {1, 2}) {
+    const auto u = plumbing::read_dataset(dir + "/run.h5", "/frames/" + std::to_string(frame) + "/fields/gas_velocity", "run.h5").values;
+    EXPECT_NEAR(u[1], 1.0 * frame, 1e-9) << "frame " << frame;
+  }
+}
+
+}  // namespace
+}  // namespace cgc::test
