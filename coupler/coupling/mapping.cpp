@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -69,6 +70,8 @@ std::string recommended_scheme(const Grid& grid, double diameter) {
 
 Mapper::Mapper(const Grid& grid, const MappingParams& params, double max_diameter)
     : grid_(grid),
+      h_(grid.spacing()),
+      inv_h_{1.0 / h_.x, 1.0 / h_.y, 1.0 / h_.z},
       scheme_(resolve_scheme(params)),
       floor_(check_floor(params.porosity_floor)),
       smoother_(grid, resolve_sigma(params, max_diameter)),
@@ -86,52 +89,153 @@ Mapper::Mapper(const Grid& grid, const MappingParams& params, double max_diamete
 }
 
 void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Scratch& s) const {
-  const Vec3 h = grid_.spacing();
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   int first[3], count[3];
-  std::vector<double>* faces[3] = {&s.xf, &s.yf, &s.zf};
   for (int a = 0; a < 3; ++a) {
-    const double inv_h = 1.0 / h[a];
-    const int i0 = cell_of(p[a] - r, grid_.lo[a], inv_h, n[a]);
-    const int i1 = cell_of(p[a] + r, grid_.lo[a], inv_h, n[a]);
+    const int i0 = cell_of(p[a] - r, grid_.lo[a], inv_h_[a], n[a]);
+    const int i1 = cell_of(p[a] + r, grid_.lo[a], inv_h_[a], n[a]);
     first[a] = i0;
     count[a] = i1 - i0 + 1;
-    auto& f = *faces[a];
-    f.resize(static_cast<std::size_t>(count[a] + 1));
+  }
+  // Fast path: at most one face per axis strictly inside the sphere (always so when the
+  // diameter is below the cell size): the exact octant volumes of sphere_overlap, with the
+  // same face coordinates and the same classification as sphere_block_overlaps.
+  if (count[0] <= 2 && count[1] <= 2 && count[2] <= 2) {
+    double t[3];
+    int cell[3][2];
+    bool ok = true;
+    for (int a = 0; a < 3; ++a) {
+      // Faces of the block (a third one at +infinity when the block has one cell); written
+      // with selects rather than branches, the geometry being random.
+      const int i0 = first[a];
+      const double lo = grid_.lo[a], hi = grid_.hi[a], ha = h_[a], pa = p[a];
+      const double f0 = ((i0 == n[a]) ? hi : lo + i0 * ha) - pa;
+      const double f1 = ((i0 + 1 == n[a]) ? hi : lo + (i0 + 1) * ha) - pa;
+      const double f2 =
+          count[a] == 2 ? ((i0 + 2 == n[a]) ? hi : lo + (i0 + 2) * ha) - pa : std::numeric_limits<double>::infinity();
+      const bool c0 = (f0 > -r) & (f0 < r), c1 = (f1 > -r) & (f1 < r), c2 = (f2 > -r) & (f2 < r);
+      const int interior = int{c0} + int{c1} + int{c2};
+      ok &= interior <= 1;
+      const int idx = c0 ? 0 : (c1 ? 1 : 2);
+      const double tf = c0 ? f0 : (c1 ? f1 : f2);
+      const bool has = interior == 1;
+      t[a] = has ? tf : -r;
+      // Cut: the cells below and above the face (-1 outside the block). Uncut: the cell
+      // holding the sphere (the second one only if the middle face lies below it).
+      cell[a][0] = (has & (idx > 0)) ? i0 + idx - 1 : -1;
+      cell[a][1] = has ? ((idx < count[a]) ? i0 + idx : -1) : i0 + ((count[a] == 2) & (f1 <= -r) ? 1 : 0);
+    }
+    if (ok) {
+      const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      double o[8];
+      const int ncut = int{t[0] > -r} + int{t[1] > -r} + int{t[2] > -r};
+      if (ncut <= 1) {
+        // At most one cut axis (most spheres): the exact caps below and above the face, or
+        // the whole sphere in one cell (t = -r gives no volume below). Branch-free: a cell
+        // outside the block gets weight 0, added to the other cell.
+        const int ax = t[1] > -r ? 1 : (t[2] > -r ? 2 : 0);
+        const double below = sphere_volume_below(r, t[ax]);
+        const bool va = cell[ax][1] >= 0, vb = cell[ax][0] >= 0;
+        const double wa = va ? vp - below : 0.0, wb = vb ? below : 0.0;
+        const double total = wb + wa;
+        CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
+        const double scale = vp / total;
+        int ijk[3] = {cell[0][1], cell[1][1], cell[2][1]};
+        const std::size_t ia = grid_.index(ijk[0], ijk[1], ijk[2]);
+        ijk[ax] = cell[ax][0];
+        const std::size_t ib = grid_.index(ijk[0], ijk[1], ijk[2]);
+        const std::size_t cells2[2] = {vb ? ib : ia, va ? ia : ib};
+        const double w2[2] = {wb * scale, wa * scale};
+        for (int q = 0; q < 2; ++q) {
+          double* dst = buf + cells2[q] * kComp;
+          const double vc = w2[q];
+          dst[0] += vc;
+          dst[1] += vc * v.x;
+          dst[2] += vc * v.y;
+          dst[3] += vc * v.z;
+        }
+        return;
+      }
+      detail::sphere_octant_volumes(r, t[0], t[1], t[2], o);
+      double total = 0.0;
+      for (int i = 0; i < 8; ++i) {
+        if (cell[0][i & 1] < 0 || cell[1][(i >> 1) & 1] < 0 || cell[2][(i >> 2) & 1] < 0) o[i] = 0.0;
+        total += o[i];
+      }
+      CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
+      const double scale = vp / total;
+      for (int i = 0; i < 8; ++i) {
+        const double w = o[i];
+        if (w == 0.0) continue;
+        const double vc = w * scale;
+        double* dst = buf + grid_.index(cell[0][i & 1], cell[1][(i >> 1) & 1], cell[2][(i >> 2) & 1]) * kComp;
+        dst[0] += vc;
+        dst[1] += vc * v.x;
+        dst[2] += vc * v.y;
+        dst[3] += vc * v.z;
+      }
+      return;
+    }
+  }
+  // Small blocks (the sphere spans at most 3 cells per axis) use stack storage.
+  constexpr int kSmall = 3;
+  const bool small = count[0] <= kSmall && count[1] <= kSmall && count[2] <= kSmall;
+  double fs[3][kSmall + 1];
+  double vs[kSmall * kSmall * kSmall];
+  std::vector<double>* faces[3] = {&s.xf, &s.yf, &s.zf};
+  double* fp[3];
+  for (int a = 0; a < 3; ++a) {
+    if (small) {
+      fp[a] = fs[a];
+    } else {
+      faces[a]->resize(static_cast<std::size_t>(count[a] + 1));
+      fp[a] = faces[a]->data();
+    }
+    const int i0 = first[a];
     for (int i = 0; i <= count[a]; ++i) {
       // The outermost faces are walls when the block touches the box boundary.
-      const double face = (i0 + i == n[a]) ? grid_.hi[a] : grid_.lo[a] + (i0 + i) * h[a];
-      f[static_cast<std::size_t>(i)] = face - p[a];
+      const double face = (i0 + i == n[a]) ? grid_.hi[a] : grid_.lo[a] + (i0 + i) * h_[a];
+      fp[a][i] = face - p[a];
     }
   }
   const auto cells = static_cast<std::size_t>(count[0] * count[1] * count[2]);
-  s.vol.resize(cells);
-  sphere_block_overlaps(r, s.xf, s.yf, s.zf, s.vol);
+  double* vol = vs;
+  if (!small) {
+    s.vol.resize(cells);
+    vol = s.vol.data();
+  }
+  sphere_block_overlaps(r, std::span<const double>(fp[0], static_cast<std::size_t>(count[0] + 1)),
+                        std::span<const double>(fp[1], static_cast<std::size_t>(count[1] + 1)),
+                        std::span<const double>(fp[2], static_cast<std::size_t>(count[2] + 1)),
+                        std::span<double>(vol, cells));
   double total = 0.0;
-  for (double w : s.vol) total += w;
+  for (std::size_t c = 0; c < cells; ++c) total += vol[c];
   CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
   const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double scale = vp / total;
+  const std::size_t sy = static_cast<std::size_t>(grid_.nx), sz = sy * static_cast<std::size_t>(grid_.ny);
+  const std::size_t base = grid_.index(first[0], first[1], first[2]);
   std::size_t c = 0;
   for (int k = 0; k < count[2]; ++k)
-    for (int j = 0; j < count[1]; ++j)
+    for (int j = 0; j < count[1]; ++j) {
+      double* row = buf + (base + static_cast<std::size_t>(j) * sy + static_cast<std::size_t>(k) * sz) * kComp;
       for (int i = 0; i < count[0]; ++i, ++c) {
-        const double w = s.vol[c];
+        const double w = vol[c];
         if (w == 0.0) continue;
-        const double vol = w * scale;
-        double* dst = buf + grid_.index(first[0] + i, first[1] + j, first[2] + k) * kComp;
-        dst[0] += vol;
-        dst[1] += vol * v.x;
-        dst[2] += vol * v.y;
-        dst[3] += vol * v.z;
+        const double vc = w * scale;
+        double* dst = row + static_cast<std::size_t>(i) * kComp;
+        dst[0] += vc;
+        dst[1] += vc * v.x;
+        dst[2] += vc * v.y;
+        dst[3] += vc * v.z;
       }
+    }
 }
 
 const CellFields& Mapper::map(const ParticleSet& particles) {
   check_particles(particles, grid_.lo, grid_.hi);
   const std::size_t n = particles.size();
-  const Vec3 h = grid_.spacing();
-  const Vec3 inv_h{1.0 / h.x, 1.0 / h.y, 1.0 / h.z};
+  const Vec3& inv_h = inv_h_;
   sum_.clear();
   const auto chunks = static_cast<std::int64_t>(sum_.chunks());
 #pragma omp parallel for schedule(dynamic, 1) if (static_cast<std::int64_t>(n) >= kParallelMinParticles)

@@ -101,6 +101,7 @@ class Mapper {
   void add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Scratch& s) const;
 
   Grid grid_;
+  Vec3 h_, inv_h_;  ///< cell size and its inverse per axis
   PorosityScheme scheme_;
   double floor_;
   Smoother smoother_;

@@ -82,6 +82,23 @@ void Smoother::apply_axis(int axis, const std::vector<double>& in, std::vector<d
     for (std::size_t i = 0; i < na; ++i) {
       const double* row = &a.k[i * na];
       double* dst = &out[(base + i * sa) * ncomp];
+      if (ncomp == 4) {
+        // Accumulate in registers (same additions, same order, as the general loop).
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        for (int j = a.j_lo[i]; j < a.j_hi[i]; ++j) {
+          const double w = row[j];
+          const double* src = &in[(base + static_cast<std::size_t>(j) * sa) * 4];
+          s0 += w * src[0];
+          s1 += w * src[1];
+          s2 += w * src[2];
+          s3 += w * src[3];
+        }
+        dst[0] = s0;
+        dst[1] = s1;
+        dst[2] = s2;
+        dst[3] = s3;
+        continue;
+      }
       for (std::size_t c = 0; c < ncomp; ++c) dst[c] = 0.0;
       for (int j = a.j_lo[i]; j < a.j_hi[i]; ++j) {
         const double w = row[j];
