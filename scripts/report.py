@@ -41,11 +41,12 @@ def main():
     share = s.get("wall_share", {})
     if share:
         print("  wall time share: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in share.items()))
-    if "bulk_packing_fraction" in s and s.get("bed_height", 0) > 0:
+    has_bed = s.get("bulk_packing_fraction", 0) > 0.05  # a packed bed, not a few particles
+    if has_bed:
         print(f"  bed: height {s['bed_height']:.4f} m, bulk packing fraction {s['bulk_packing_fraction']:.4f}, "
               f"{s['mean_contacts']:.2f} contacts per particle, rms speed {s['rms_speed']:.2g} m/s"
               + (f", settled: {s['settled']}" if "settled" in s else ""))
-    if "dpdy_mean" in s:
+    if "dpdy_mean" in s and has_bed:
         eps, d, v0 = s["bed_porosity"], s["fine_diameter"], s["inflow_velocity"]
         rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
         g0 = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
