@@ -175,7 +175,7 @@ void Orchestrator::send_setup() {
   set_vec(d->mutable_box_hi(), scene_.box_hi);
   for (bool w : scene_.dem.walls) d->add_walls(w);
   d->set_threads(scene_.dem.threads);
-  grain_.resize(n);
+  fine_diameter_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const ParticleSpec& p = scene_.particles[i];
     for (int k = 0; k < 3; ++k) d->add_position(p.position[k]);
@@ -183,7 +183,7 @@ void Orchestrator::send_setup() {
     for (int k = 0; k < 3; ++k) d->add_angular_velocity(0.0);
     d->add_radius(0.5 * p.diameter);
     d->add_density(p.density);
-    grain_[i] = {p.diameter, p.fine_diameter};
+    fine_diameter_[i] = p.fine_diameter;
   }
   send(dem_, e);
 
@@ -229,12 +229,8 @@ void Orchestrator::send_setup() {
   grid_ = Grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2], scene_.box_lo, scene_.box_hi};
   const std::size_t cells = grid_.cells();
   porosity_.assign(cells, 1.0);
-  fine_diameter_.resize(n);
   double d_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    fine_diameter_[i] = grain_[i].d_fine;
-    d_max = std::max(d_max, 2.0 * radius_[i]);
-  }
+  for (std::size_t i = 0; i < n; ++i) d_max = std::max(d_max, 2.0 * radius_[i]);
   if (fluid_.needed) {
     porosity_scheme_ = scene_.coupling.porosity_scheme == "auto" ? coupling::recommended_scheme(grid_, d_max)
                                                                  : scene_.coupling.porosity_scheme;
@@ -276,7 +272,6 @@ void Orchestrator::take_fields(const wire::Fields& f) {
   pressure_gradient_ = plumbing::get_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from fluid_service");
   fluid_.compute_seconds += f.timing().compute_seconds();
   fluid_iterations_ = f.iterations();
-  fluid_residual_ = f.residual();
   iterations_sum_ += f.iterations();
   iterations_max_ = std::max(iterations_max_, f.iterations());
   residual_max_ = std::max(residual_max_, f.residual());
@@ -336,7 +331,7 @@ void Orchestrator::write_bed() const {
   const std::uint64_t n = position_.size();
   std::vector<double> d_fine(n), rho(n);
   for (std::size_t i = 0; i < n; ++i) {
-    d_fine[i] = grain_[i].d_fine;
+    d_fine[i] = fine_diameter_[i];
     rho[i] = scene_.particles[i].density;
   }
   bed.write("/particles/position", &position_.data()->x, {n, 3});
@@ -542,12 +537,12 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
     j.set("inflow_velocity", scene_.gas.inflow_schedule.empty() ? scene_.gas.inflow_velocity
                                                                 : scene_.gas.inflow_schedule.back().second);
     double d_fine = 0.0, rho = 0.0;  // the bed's represented diameter and density (means)
-    for (std::size_t i = 0; i < grain_.size(); ++i) {
-      d_fine += grain_[i].d_fine;
+    for (std::size_t i = 0; i < fine_diameter_.size(); ++i) {
+      d_fine += fine_diameter_[i];
       rho += scene_.particles[i].density;
     }
-    j.set("fine_diameter", d_fine / static_cast<double>(grain_.size()));
-    j.set("particle_density", rho / static_cast<double>(grain_.size()));
+    j.set("fine_diameter", d_fine / static_cast<double>(fine_diameter_.size()));
+    j.set("particle_density", rho / static_cast<double>(fine_diameter_.size()));
     j.set("bed_height_growth", last_state_.bed_height() - initial_bed_height_);
   }
   plumbing::Json& share = j.object("wall_share");
@@ -570,7 +565,7 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
       const auto i = static_cast<std::size_t>(id);
       plumbing::Json& t = tr.object(std::to_string(id));
       t.set("diameter", 2.0 * radius_[i]);
-      t.set("fine_diameter", grain_[i].d_fine);
+      t.set("fine_diameter", fine_diameter_[i]);
       t.set("density", scene_.particles[i].density);
       t.set("final_position", std::vector<double>{position_[i].x, position_[i].y, position_[i].z});
       t.set("final_velocity", std::vector<double>{velocity_[i].x, velocity_[i].y, velocity_[i].z});

@@ -10,7 +10,6 @@
 
 #include "core/ticks.hpp"
 #include "core/vec3.hpp"
-#include "coupling/coarse_grain.hpp"
 #include "coupling/forces.hpp"
 #include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
@@ -91,8 +90,7 @@ class Orchestrator {
   // Particle state (by id) and gas fields (by cell), as last received.
   std::vector<Vec3> position_, velocity_, force_;
   std::vector<double> radius_, volume_;
-  std::vector<coupling::CoarseGrain> grain_;
-  std::vector<double> fine_diameter_;
+  std::vector<double> fine_diameter_;  ///< d_f by particle id (= 2 r when resolved)
   Grid grid_;
   std::unique_ptr<coupling::Mapper> mapper_;
   std::unique_ptr<coupling::ForceModel> force_model_;
@@ -107,7 +105,6 @@ class Orchestrator {
   int fluid_iterations_ = 0, iterations_max_ = 0;
   long long iterations_sum_ = 0;
   double residual_max_ = 0.0;
-  double fluid_residual_ = 0.0;
   coupling::DragLaw drag_;
   coupling::GasProps gas_;
 
