@@ -17,12 +17,6 @@ using plumbing::Incoming;
 
 namespace {
 
-void set_vec(wire::Vec3* out, const Vec3& v) {
-  out->set_x(v.x);
-  out->set_y(v.y);
-  out->set_z(v.z);
-}
-
 double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -166,13 +160,13 @@ void Orchestrator::send_setup() {
   };
   Envelope e;
   wire::DemSetup* d = setup_for(e)->mutable_dem();
-  set_vec(d->mutable_gravity(), scene_.dem.gravity);
+  plumbing::to_wire(scene_.dem.gravity, d->mutable_gravity());
   d->set_k_n(scene_.dem.k_n);
   d->set_restitution(scene_.dem.restitution);
   d->set_friction(scene_.dem.friction);
   d->set_k_t_ratio(scene_.dem.k_t_ratio);
-  set_vec(d->mutable_box_lo(), scene_.box_lo);
-  set_vec(d->mutable_box_hi(), scene_.box_hi);
+  plumbing::to_wire(scene_.box_lo, d->mutable_box_lo());
+  plumbing::to_wire(scene_.box_hi, d->mutable_box_hi());
   for (bool w : scene_.dem.walls) d->add_walls(w);
   d->set_threads(scene_.dem.threads);
   fine_diameter_.resize(n);
@@ -194,11 +188,11 @@ void Orchestrator::send_setup() {
     fl->set_nx(scene_.fluid.cells[0]);
     fl->set_ny(scene_.fluid.cells[1]);
     fl->set_nz(scene_.fluid.cells[2]);
-    set_vec(fl->mutable_box_lo(), scene_.box_lo);
-    set_vec(fl->mutable_box_hi(), scene_.box_hi);
+    plumbing::to_wire(scene_.box_lo, fl->mutable_box_lo());
+    plumbing::to_wire(scene_.box_hi, fl->mutable_box_hi());
     fl->set_gas_density(scene_.gas.density);
     fl->set_gas_viscosity(scene_.gas.viscosity);
-    set_vec(fl->mutable_uniform_velocity(), scene_.gas.velocity);
+    plumbing::to_wire(scene_.gas.velocity, fl->mutable_uniform_velocity());
     if (scene_.gas.inflow_schedule.empty()) {
       fl->add_inflow_time(0.0);
       fl->add_inflow_velocity(scene_.gas.inflow_velocity);

@@ -12,10 +12,6 @@ namespace cgc::dem_service {
 namespace wire = cgcosim::wire;
 using plumbing::Envelope;
 
-namespace {
-Vec3 vec(const wire::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-}  // namespace
-
 std::string DemService::program() const { return "dem_service 0.1.0"; }
 
 void DemService::setup(const wire::Setup& s, Envelope& answer) {
@@ -24,13 +20,13 @@ void DemService::setup(const wire::Setup& s, Envelope& answer) {
   if (d.threads() > 0) omp_set_num_threads(d.threads());
 
   dem::Params p;
-  p.gravity = vec(d.gravity());
+  p.gravity = plumbing::from_wire(d.gravity());
   p.contact.k_n = d.k_n();
   p.contact.restitution = d.restitution();
   p.contact.friction = d.friction();
   p.contact.k_t_ratio = d.k_t_ratio();
-  p.walls.lo = vec(d.box_lo());
-  p.walls.hi = vec(d.box_hi());
+  p.walls.lo = plumbing::from_wire(d.box_lo());
+  p.walls.hi = plumbing::from_wire(d.box_hi());
   if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
   for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
   p.dt = s.tick_seconds();

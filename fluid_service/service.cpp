@@ -11,10 +11,6 @@ namespace cgc::fluid_service {
 namespace wire = cgcosim::wire;
 using plumbing::Envelope;
 
-namespace {
-Vec3 vec(const wire::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-}  // namespace
-
 std::string FluidService::program() const { return "fluid_service 0.1.0"; }
 
 std::vector<std::string> FluidService::capabilities() const {
@@ -30,9 +26,9 @@ void FluidService::setup(const wire::Setup& s, Envelope& answer) {
   if (f.nx() < 1 || f.ny() < 1 || f.nz() < 1) throw RunError("FluidSetup has an empty grid");
   tick_seconds_ = s.tick_seconds();
 
-  setup_.grid = Grid{f.nx(), f.ny(), f.nz(), vec(f.box_lo()), vec(f.box_hi())};
+  setup_.grid = Grid{f.nx(), f.ny(), f.nz(), plumbing::from_wire(f.box_lo()), plumbing::from_wire(f.box_hi())};
   setup_.gas = {f.gas_density(), f.gas_viscosity()};
-  setup_.uniform_velocity = vec(f.uniform_velocity());
+  setup_.uniform_velocity = plumbing::from_wire(f.uniform_velocity());
   if (f.inflow_time_size() != f.inflow_velocity_size())
     throw RunError("FluidSetup inflow schedule: times and velocities differ in length");
   for (int i = 0; i < f.inflow_time_size(); ++i)

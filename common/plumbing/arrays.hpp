@@ -3,6 +3,8 @@
 // with the checks every receiver makes: the size it expects and finite numbers only.
 #include <google/protobuf/repeated_field.h>
 
+#include "cgcosim.pb.h"
+
 #include <string>
 #include <vector>
 
@@ -11,6 +13,15 @@
 namespace cgc::plumbing {
 
 using Doubles = google::protobuf::RepeatedField<double>;
+
+/// A wire vector as a Vec3.
+inline Vec3 from_wire(const cgcosim::wire::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+/// A Vec3 into a wire vector.
+inline void to_wire(const Vec3& v, cgcosim::wire::Vec3* out) {
+  out->set_x(v.x);
+  out->set_y(v.y);
+  out->set_z(v.z);
+}
 
 /// Writes `v` as x0 y0 z0 x1 ... into `out` (replacing its contents).
 void put(const std::vector<Vec3>& v, Doubles* out);
