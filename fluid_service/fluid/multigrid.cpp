@@ -129,9 +129,20 @@ void Multigrid::coarsen(const Level& fine, Level& coarse) const {
       }
 }
 
-void Multigrid::smooth(const Level& l, int first_colour) const {
+double Multigrid::add_neighbours(const Level& l, const double* x, std::size_t c, int i, int j, int k, double s) {
   const int nx = l.n[0], ny = l.n[1], nz = l.n[2];
   const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * static_cast<std::size_t>(ny);
+  if (i > 0) s += l.w[0][c - 1] * x[c - 1];
+  if (i + 1 < nx) s += l.w[0][c] * x[c + 1];
+  if (j > 0) s += l.w[1][c - sy] * x[c - sy];
+  if (j + 1 < ny) s += l.w[1][c] * x[c + sy];
+  if (k > 0) s += l.w[2][c - sz] * x[c - sz];
+  if (k + 1 < nz) s += l.w[2][c] * x[c + sz];
+  return s;
+}
+
+void Multigrid::smooth(const Level& l, int first_colour) const {
+  const int nx = l.n[0], ny = l.n[1], nz = l.n[2];
   double* x = l.x.data();
   const double* b = l.b.data();
   for (int pass = 0; pass < 2; ++pass) {
@@ -141,21 +152,13 @@ void Multigrid::smooth(const Level& l, int first_colour) const {
       for (int j = 0; j < ny; ++j)
         for (int i = (colour + j + k) & 1; i < nx; i += 2) {
           const std::size_t c = flat(l.n, i, j, k);
-          double s = b[c];
-          if (i > 0) s += l.w[0][c - 1] * x[c - 1];
-          if (i + 1 < nx) s += l.w[0][c] * x[c + 1];
-          if (j > 0) s += l.w[1][c - sy] * x[c - sy];
-          if (j + 1 < ny) s += l.w[1][c] * x[c + sy];
-          if (k > 0) s += l.w[2][c - sz] * x[c - sz];
-          if (k + 1 < nz) s += l.w[2][c] * x[c + sz];
-          x[c] = s / l.diag[c];
+          x[c] = add_neighbours(l, x, c, i, j, k, b[c]) / l.diag[c];
         }
   }
 }
 
 void Multigrid::residual(const Level& l) const {
   const int nx = l.n[0], ny = l.n[1], nz = l.n[2];
-  const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * static_cast<std::size_t>(ny);
   const double* x = l.x.data();
   const double* b = l.b.data();
   double* r = l.r.data();
@@ -164,14 +167,7 @@ void Multigrid::residual(const Level& l) const {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = flat(l.n, i, j, k);
-        double s = b[c] - l.diag[c] * x[c];
-        if (i > 0) s += l.w[0][c - 1] * x[c - 1];
-        if (i + 1 < nx) s += l.w[0][c] * x[c + 1];
-        if (j > 0) s += l.w[1][c - sy] * x[c - sy];
-        if (j + 1 < ny) s += l.w[1][c] * x[c + sy];
-        if (k > 0) s += l.w[2][c - sz] * x[c - sz];
-        if (k + 1 < nz) s += l.w[2][c] * x[c + sz];
-        r[c] = s;
+        r[c] = add_neighbours(l, x, c, i, j, k, b[c] - l.diag[c] * x[c]);
       }
 }
 

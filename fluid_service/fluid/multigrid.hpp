@@ -83,6 +83,9 @@ class Multigrid {
 
   void build(int rows, const int* outer, const int* inner, const double* values);
   void coarsen(const Level& fine, Level& coarse) const;
+  /// s plus the off-diagonal part of row c of level l's operator applied to x, the six
+  /// neighbours added in a fixed order (x-, x+, y-, y+, z-, z+; absent at the box faces).
+  static double add_neighbours(const Level& l, const double* x, std::size_t c, int i, int j, int k, double s);
   void smooth(const Level& l, int first_colour) const;
   void residual(const Level& l) const;
   void cycle(std::size_t level) const;

@@ -19,6 +19,14 @@ std::string unique_endpoint(const char* kind) {
   return std::string(kind) + "cgc-test-" + std::to_string(getpid()) + "-" + std::to_string(n++);
 }
 
+/// A bare DEALER named `id`: a peer that writes whatever bytes a test wants.
+zmq::socket_t raw_peer(const CouplerSocket& coupler, const char* id) {
+  zmq::socket_t raw(context(), zmq::socket_type::dealer);
+  raw.set(zmq::sockopt::routing_id, id);
+  raw.connect(coupler.endpoint());
+  return raw;
+}
+
 TEST(Transport, EnvelopeRoundTripBothWays) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
   ServiceSocket dem(coupler.endpoint(), "dem");
@@ -49,10 +57,8 @@ TEST(Transport, EnvelopeRoundTripBothWays) {
 
 TEST(Transport, WrongProtocolVersionIsInvalidAndNamed) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
-  // A raw DEALER that stamps version 99, as a peer built from another .proto would.
-  zmq::socket_t raw(context(), zmq::socket_type::dealer);
-  raw.set(zmq::sockopt::routing_id, "fluid");
-  raw.connect(coupler.endpoint());
+  // A peer that stamps version 99, as one built from another .proto would.
+  zmq::socket_t raw = raw_peer(coupler, "fluid");
   Envelope e;
   e.set_protocol_version(99);
   e.set_sequence(1);
@@ -66,9 +72,7 @@ TEST(Transport, WrongProtocolVersionIsInvalidAndNamed) {
 
 TEST(Transport, SkippedSequenceNumberIsInvalid) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
-  zmq::socket_t raw(context(), zmq::socket_type::dealer);
-  raw.set(zmq::sockopt::routing_id, "dem");
-  raw.connect(coupler.endpoint());
+  zmq::socket_t raw = raw_peer(coupler, "dem");
   Envelope e;
   e.set_protocol_version(kProtocolVersion);
   e.mutable_hello();
@@ -84,9 +88,7 @@ TEST(Transport, SkippedSequenceNumberIsInvalid) {
 
 TEST(Transport, GarbageIsInvalidNotACrash) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
-  zmq::socket_t raw(context(), zmq::socket_type::dealer);
-  raw.set(zmq::sockopt::routing_id, "dem");
-  raw.connect(coupler.endpoint());
+  zmq::socket_t raw = raw_peer(coupler, "dem");
   raw.send(zmq::buffer(std::string("\xff\xff\xff\xff garbage", 13)));
   EXPECT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kInvalid);
 }
