@@ -1,6 +1,7 @@
 #include "plumbing/arrays.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "core/error.hpp"
@@ -8,12 +9,29 @@
 namespace cgc::plumbing {
 namespace {
 
-void check(const Doubles& in, std::size_t expected, const std::string& what) {
+/// Copies `n` doubles from `in` to `out` in one pass and says whether all were finite.
+/// Branch-free (an OR of exponent tests), so the compiler vectorises it: receivers check
+/// every array, and this pass runs at memcpy speed.
+bool copy_finite(const double* in, std::size_t n, double* out) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;  // all ones: inf or NaN
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, in + i, sizeof bits);
+    bad |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
+    out[i] = in[i];
+  }
+  return bad == 0;
+}
+
+/// Checks the size of `in`, copies it to `out` and names the first non-finite value.
+void checked_copy(const Doubles& in, std::size_t expected, const std::string& what, double* out) {
   if (static_cast<std::size_t>(in.size()) != expected)
     throw RunError(what + " has " + std::to_string(in.size()) + " values, expected " +
                    std::to_string(expected));
-  for (int i = 0; i < in.size(); ++i)
-    if (!std::isfinite(in[i]))
+  if (copy_finite(in.data(), expected, out)) return;
+  for (std::size_t i = 0; i < expected; ++i)
+    if (!std::isfinite(in[static_cast<int>(i)]))
       throw RunError(what + " holds a non-finite value at index " + std::to_string(i));
 }
 
@@ -30,15 +48,15 @@ void put(const std::vector<double>& v, Doubles* out) {
 }
 
 std::vector<Vec3> get_vec3(const Doubles& in, std::size_t count, const std::string& what) {
-  check(in, 3 * count, what);
   std::vector<Vec3> v(count);
-  if (count) std::memcpy(static_cast<void*>(v.data()), in.data(), count * sizeof(Vec3));
+  checked_copy(in, 3 * count, what, reinterpret_cast<double*>(v.data()));
   return v;
 }
 
 std::vector<double> get_scalars(const Doubles& in, std::size_t count, const std::string& what) {
-  check(in, count, what);
-  return {in.begin(), in.end()};
+  std::vector<double> v(count);
+  checked_copy(in, count, what, v.data());
+  return v;
 }
 
 }  // namespace cgc::plumbing

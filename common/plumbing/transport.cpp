@@ -24,6 +24,10 @@ void apply_options(zmq::socket_t& s, const LinkOptions& o) {
   s.set(zmq::sockopt::heartbeat_ivl, static_cast<int>(o.heartbeat_interval.count()));
   s.set(zmq::sockopt::heartbeat_timeout, static_cast<int>(o.heartbeat_timeout.count()));
   s.set(zmq::sockopt::heartbeat_ttl, static_cast<int>(o.heartbeat_timeout.count()));
+  // Kernel buffers that hold a whole particle message: a 300k-particle State is 14 MB,
+  // and with the default ~200 kB buffers every message costs hundreds of wake-ups.
+  s.set(zmq::sockopt::sndbuf, 8 << 20);
+  s.set(zmq::sockopt::rcvbuf, 8 << 20);
 }
 
 /// Attaches a monitor (PAIR over inproc) reporting connection events of `s`.
@@ -57,6 +61,8 @@ MonitorEvent read_event(zmq::socket_t& monitor) {
 enum class Ready { kSocket, kMonitor, kTimeout };
 
 Ready wait_readable(zmq::socket_t& socket, zmq::socket_t& monitor, Clock::time_point end) {
+  // A message already queued needs no poll (each poll is several system calls).
+  if (socket.get(zmq::sockopt::events) & ZMQ_POLLIN) return Ready::kSocket;
   for (;;) {
     const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
     zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}, {monitor.handle(), 0, ZMQ_POLLIN, 0}};

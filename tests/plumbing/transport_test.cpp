@@ -1,9 +1,12 @@
 // The transport over inproc:// (same classes as ipc:// and tcp://): envelopes round-trip,
 // a wrong protocol version or a skipped sequence number is reported as invalid, deadlines
-// expire, and a peer whose process closes its socket is reported as lost.
+// expire, and a peer whose process closes its socket is reported as lost. Arrays from the
+// wire are refused when their size is wrong or a value is not finite.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
+#include <limits>
 #include <thread>
 #include <zmq.hpp>
 
@@ -129,6 +132,33 @@ TEST(Arrays, WrongSizeAndNonFiniteValuesAreRefused) {
     FAIL();
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("Exchange.beta"), std::string::npos);
+  }
+}
+
+TEST(Arrays, EveryKindOfNonFiniteValueIsFoundAnywhereInALongArray) {
+  // Long enough for the vectorised pass and its remainder loop; the largest finite
+  // double and the smallest subnormal must pass.
+  std::vector<double> v(3 * 1001);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = (i % 2 ? -1.0 : 1.0) * 1e-3 * static_cast<double>(i);
+  v[5] = std::numeric_limits<double>::max();
+  v[6] = -std::numeric_limits<double>::denorm_min();
+  Doubles d;
+  put(v, &d);
+  const std::vector<Vec3> back = get_vec3(d, 1001, "State.velocity");
+  EXPECT_EQ(std::memcmp(back.data(), v.data(), v.size() * sizeof(double)), 0);
+  const double bad[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                        std::nan(""), -std::nan("")};
+  for (std::size_t at : {std::size_t{0}, std::size_t{17}, v.size() - 1}) {
+    for (double b : bad) {
+      Doubles e = d;
+      e.Set(static_cast<int>(at), b);
+      try {
+        get_vec3(e, 1001, "State.velocity");
+        ADD_FAILURE() << b << " at " << at << " passed";
+      } catch (const RunError& err) {
+        EXPECT_NE(std::string(err.what()).find("index " + std::to_string(at)), std::string::npos) << err.what();
+      }
+    }
   }
 }
 
