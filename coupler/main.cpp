@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
                 << "particles: " << scene.particles.size() << "\n"
                 << "dem_time_step: " << tb.dt << "\n"
                 << "dem_steps_per_coupling: " << tb.ticks_per_coupling << "\n"
-                << "name: " << scene.name << "\n";
+                << "name: " << scene.name << "\n"
+                << "scene_hash: " << scene.hash << "\n";
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;

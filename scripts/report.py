@@ -25,6 +25,29 @@ def dalla_valle_terminal(d, rho_s, rho_g, eta, g):
     return 0.5 * (lo + hi)
 
 
+def ergun(v0, d, eps, rho_g, eta):
+    """The Ergun pressure gradient [Pa/m] of a fixed bed (PAPER.md §4)."""
+    if v0 <= 0:
+        return 0.0
+    return (rho_g * v0 * v0 / d) * ((1 - eps) / eps ** 3) * (150 * eta * (1 - eps) / (rho_g * v0 * d) + 1.75)
+
+
+def is_bed(s):
+    """Whether a summary is of a packed bed rather than of a few particles."""
+    return s.get("bulk_packing_fraction", 0) > 0.05
+
+
+def bed_figures(s):
+    """The references for a bed run's measured gradient, from its summary: Ergun at the
+    measured bed porosity and the fine diameter, and the bed weight per unit height at
+    the porosity as packed (lift-off, PAPER.md §4)."""
+    eps, d, v0 = s["bed_porosity"], s["fine_diameter"], s["inflow_velocity"]
+    rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
+    g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+    return {"v0": v0, "d": d, "eps": eps, "ergun": ergun(v0, d, eps, rho_g, eta),
+            "weight": (1 - s["initial_bed_porosity"]) * (s["particle_density"] - rho_g) * g}
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
@@ -41,20 +64,15 @@ def main():
     share = s.get("wall_share", {})
     if share:
         print("  wall time share: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in share.items()))
-    has_bed = s.get("bulk_packing_fraction", 0) > 0.05  # a packed bed, not a few particles
+    has_bed = is_bed(s)
     if has_bed:
         print(f"  bed: height {s['bed_height']:.4f} m, bulk packing fraction {s['bulk_packing_fraction']:.4f}, "
               f"{s['mean_contacts']:.2f} contacts per particle, rms speed {s['rms_speed']:.2g} m/s"
               + (f", settled: {s['settled']}" if "settled" in s else ""))
     if "dpdy_mean" in s and has_bed:
-        eps, d, v0 = s["bed_porosity"], s["fine_diameter"], s["inflow_velocity"]
-        rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
-        g0 = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
-        ergun = (rho_g * v0 * v0 / d) * ((1 - eps) / eps ** 3) * (150 * eta * (1 - eps) / (rho_g * v0 * d) + 1.75) if v0 > 0 else 0.0
-        # Lift-off when the gradient carries the weight of the bed as packed (PAPER.md §4).
-        weight = (1 - s["initial_bed_porosity"]) * (s["particle_density"] - rho_g) * g0
-        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m at v0 = {v0:g} m/s;"
-              f" Ergun {ergun:.5g} Pa/m (d = {1e3 * d:.3g} mm, eps = {eps:.4f}), bed weight {weight:.5g} Pa/m"
+        b = bed_figures(s)
+        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m at v0 = {b['v0']:g} m/s;"
+              f" Ergun {b['ergun']:.5g} Pa/m (d = {1e3 * b['d']:.3g} mm, eps = {b['eps']:.4f}), bed weight {b['weight']:.5g} Pa/m"
               f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
               f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm")
     g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
