@@ -538,6 +538,13 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
     j.set("fine_diameter", d_fine / static_cast<double>(fine_diameter_.size()));
     j.set("particle_density", rho / static_cast<double>(fine_diameter_.size()));
     j.set("bed_height_growth", last_state_.bed_height() - initial_bed_height_);
+    j.set("probes", std::vector<double>{scene_.measure.probe_low, scene_.measure.probe_high});
+  }
+  if (fluid_.needed) {  // where the cells of run.h5's fields lie
+    plumbing::Json& g = j.object("grid");
+    g.set("cells", std::vector<double>(scene_.fluid.cells.begin(), scene_.fluid.cells.end()));
+    g.set("lo", std::vector<double>{scene_.box_lo.x, scene_.box_lo.y, scene_.box_lo.z});
+    g.set("hi", std::vector<double>{scene_.box_hi.x, scene_.box_hi.y, scene_.box_hi.z});
   }
   plumbing::Json& share = j.object("wall_share");
   if (wall > 0) {

@@ -32,6 +32,60 @@ def ergun(v0, d, eps, rho_g, eta):
     return (rho_g * v0 * v0 / d) * ((1 - eps) / eps ** 3) * (150 * eta * (1 - eps) / (rho_g * v0 * d) + 1.75)
 
 
+def di_felice_gradient(v0, d, eps, rho_g, eta):
+    """Pressure gradient [Pa/m] of a uniform fixed bed under Di Felice's drag (1994) at
+    superficial velocity v0: (1 - eps) F_d / (eps V_p), with
+    F_d = 1/2 C_d0(Re) rho_g (pi d^2 / 4) v0^2 eps^-chi, C_d0 = (0.63 + 4.8 / sqrt(Re))^2,
+    chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2) and Re = rho_g d v0 / eta."""
+    if v0 <= 0:
+        return 0.0
+    re = rho_g * d * v0 / eta
+    cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+    chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(re)) ** 2)
+    force = 0.5 * cd * rho_g * math.pi * d * d / 4 * v0 * v0 * eps ** -chi
+    return (1 - eps) * force / (eps * math.pi * d ** 3 / 6)
+
+
+def bisect(f, lo, hi, steps=100):
+    """The root of an increasing f between lo and hi."""
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def columns_gradient(columns, v0, d, rho_g, eta):
+    """Di Felice's gradient for a bed of parallel columns of cells: each column carries its
+    own superficial velocity through its cells in series, every column has the same
+    pressure drop, and the velocities average to v0. Against the uniform-bed figure this
+    shows what the bed's porosity pattern (looser cells along the walls) does to it."""
+    def column_velocity(gradient, column):
+        return bisect(lambda v: sum(di_felice_gradient(v, d, e, rho_g, eta) for e in column) / len(column) - gradient,
+                      1e-9, 100.0, 60)
+    def mean_velocity_excess(gradient):  # increases with the gradient
+        return sum(column_velocity(gradient, c) for c in columns) / len(columns) - v0
+    return bisect(mean_velocity_excess, 0.0, 100 * di_felice_gradient(v0, d, min(min(c) for c in columns), rho_g, eta), 50)
+
+
+def slab_columns(run):
+    """The last frame's porosity between the two probes, as columns of cells along y (None
+    when the run has no frames or no grid in its summary)."""
+    try:
+        import h5py
+        with open(f"{run}/summary.json") as f:
+            s = json.load(f)
+        cells, lo, hi = s["grid"]["cells"], s["grid"]["lo"], s["grid"]["hi"]
+        dy = (hi[1] - lo[1]) / cells[1]
+        j0, j1 = (int(round((y - lo[1]) / dy)) for y in s["probes"])
+        with h5py.File(f"{run}/run.h5", "r") as h:
+            last = max(h["frames"].keys(), key=int)
+            eps = h[f"frames/{last}/fields/porosity"][()]
+    except (ImportError, KeyError, OSError, ValueError):
+        return None
+    eps = eps.reshape(int(cells[2]), int(cells[1]), int(cells[0]))  # y is the middle index either way
+    return [list(eps[k, j0:j1, i]) for k in range(eps.shape[0]) for i in range(eps.shape[2])]
+
+
 def is_bed(s):
     """Whether a summary is of a packed bed rather than of a few particles."""
     return s.get("bulk_packing_fraction", 0) > 0.05
@@ -75,6 +129,14 @@ def main():
               f" Ergun {b['ergun']:.5g} Pa/m (d = {1e3 * b['d']:.3g} mm, eps = {b['eps']:.4f}), bed weight {b['weight']:.5g} Pa/m"
               f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
               f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm")
+        columns = slab_columns(run) if s.get("drag_law") == "di_felice" and b["v0"] > 0 else None
+        if columns:
+            rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
+            uniform = di_felice_gradient(b["v0"], b["d"], b["eps"], rho_g, eta)
+            parallel = columns_gradient(columns, b["v0"], b["d"], rho_g, eta)
+            print(f"  Di Felice, uniform bed at eps: {uniform:.5g} Pa/m (measured / this {s['dpdy_mean'] / uniform:.3f});"
+                  f" the last frame's columns of cells in parallel: {parallel:.5g} Pa/m"
+                  f" (measured / this {s['dpdy_mean'] / parallel:.3f})")
     g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
     gas = s.get("gas", {})
     for pid, t in s.get("tracked", {}).items():
