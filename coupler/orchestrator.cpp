@@ -345,7 +345,7 @@ void Orchestrator::send_exchange_and_advance(Tick next) {
   plumbing::put(porosity_, ex->mutable_porosity());
   plumbing::put(exchange.solid_velocity, ex->mutable_solid_velocity());  // beta-weighted (forces.hpp)
   plumbing::put(exchange.beta, ex->mutable_beta());
-  coupler_seconds_ += seconds_between(t0, Clock::now());
+  mapping_seconds_ += seconds_between(t0, Clock::now());
   send(fluid_, x);
   Envelope a;
   a.set_sim_tick(tick_);
@@ -376,7 +376,7 @@ void Orchestrator::send_forces_and_advance(Tick next) {
     } else {
       plumbing::put(force_, wf->mutable_force());
     }
-    coupler_seconds_ += seconds_between(t0, Clock::now());
+    forces_seconds_ += seconds_between(t0, Clock::now());
     send(dem_, fe);
   }
   Envelope a;
@@ -550,9 +550,21 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
   if (wall > 0) {
     share.set("dem", dem_.compute_seconds / wall);
     share.set("fluid", fluid_.compute_seconds / wall);
-    share.set("coupler", coupler_seconds_ / wall);
+    share.set("mapping", mapping_seconds_ / wall);
+    share.set("forces", forces_seconds_ / wall);
     share.set("output", output_seconds_ / wall);
     share.set("messaging", messaging / wall);
+  }
+  if (coupling_steps_ > 0) {  // the cost of one coupling step, by part
+    const double per = 1e3 / static_cast<double>(coupling_steps_);
+    plumbing::Json& step = j.object("per_step_ms");
+    step.set("dem", dem_.compute_seconds * per);
+    step.set("fluid", fluid_.compute_seconds * per);
+    step.set("mapping", mapping_seconds_ * per);
+    step.set("forces", forces_seconds_ * per);
+    step.set("messaging", messaging * per);
+    step.set("waiting_for_dem", dem_.wait_seconds * per);
+    step.set("waiting_for_fluid", fluid_.wait_seconds * per);
   }
   plumbing::Json& msg = j.object("messaging");
   msg.set("messages_sent", static_cast<long long>(traffic.messages_sent));

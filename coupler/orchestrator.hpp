@@ -111,7 +111,9 @@ class Orchestrator {
   // Timing.
   using Clock = std::chrono::steady_clock;
   Clock::time_point start_, last_progress_;
-  double coupler_seconds_ = 0.0, output_seconds_ = 0.0;
+  double mapping_seconds_ = 0.0;  ///< particles to cells: porosity and the exchange for the gas
+  double forces_seconds_ = 0.0;   ///< cells to particles: interpolation and drag
+  double output_seconds_ = 0.0;
   std::size_t coupling_steps_ = 0;
   double total_mass_ = 0.0, initial_bed_height_ = 0.0;
   bool settled_ = false;
