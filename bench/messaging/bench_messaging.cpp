@@ -1,7 +1,9 @@
 // One full coupling exchange over the real transport: the DEM's State out (positions and
 // velocities), Forces back, the fluid's Exchange out and Fields back on a 10 x 30 x 10
-// grid, with Advance messages, encoding, decoding and the receivers' array checks. The
-// services are threads here, but the sockets are real ipc:// or tcp:// loopback sockets.
+// grid, with Advance messages, encoding, decoding and the receivers' array checks, in the
+// order of the serial scheme (full_exchange) and of the parallel one (parallel_exchange);
+// round_trip is the floor under both, one empty Advance and answer. The services are
+// threads here, but the sockets are real ipc:// or tcp:// loopback sockets.
 //
 //   build/bench/messaging/bench_messaging --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -58,7 +60,10 @@ Envelope await(CouplerSocket& c) {
   return in.envelope;
 }
 
-void full_exchange(benchmark::State& state, const char* transport) {
+// `serial`: the fluid's round trip, then the DEM's (the serial scheme); otherwise both
+// services are sent their data at once and the two answers awaited together (the
+// parallel scheme).
+void exchange(benchmark::State& state, const char* transport, bool serial) {
   const auto n = static_cast<std::size_t>(state.range(0));
   static int run = 0;  // a fresh ipc path per run: the previous run's may linger
   const std::string endpoint = std::string(transport) == "ipc"
@@ -80,15 +85,21 @@ void full_exchange(benchmark::State& state, const char* transport) {
     Envelope a;
     a.mutable_advance()->set_until_tick(++tick);
     coupler.send("fluid", a);
-    const Envelope fields = await(coupler);
-    benchmark::DoNotOptimize(get_vec3(fields.fields().velocity(), kCells, "velocity"));
+    auto take = [&](const Envelope& e) {
+      if (e.has_fields()) {
+        benchmark::DoNotOptimize(get_vec3(e.fields().velocity(), kCells, "velocity"));
+      } else {
+        benchmark::DoNotOptimize(get_vec3(e.state().position(), n, "position"));
+        benchmark::DoNotOptimize(get_vec3(e.state().velocity(), n, "velocity"));
+      }
+    };
+    if (serial) take(await(coupler));
     Envelope f;
     put(force, f.mutable_forces()->mutable_force());
     coupler.send("dem", f);
     coupler.send("dem", a);
-    const Envelope st = await(coupler);
-    benchmark::DoNotOptimize(get_vec3(st.state().position(), n, "position"));
-    benchmark::DoNotOptimize(get_vec3(st.state().velocity(), n, "velocity"));
+    take(await(coupler));
+    if (!serial) take(await(coupler));
   }
   state.counters["MB_per_exchange"] = static_cast<double>(coupler.stats().bytes_sent + coupler.stats().bytes_received) /
                                       static_cast<double>(state.iterations() + 1) / 1e6;
@@ -100,8 +111,36 @@ void full_exchange(benchmark::State& state, const char* transport) {
   fluid.join();
 }
 
+// The floor under full_exchange: one Advance out and an empty State back, no arrays.
+void round_trip(benchmark::State& state, const char* transport) {
+  static int run = 0;
+  const std::string endpoint = std::string(transport) == "ipc"
+                                   ? "ipc:///tmp/cgc-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(run++) + ".sock"
+                                   : "tcp://127.0.0.1:*";
+  CouplerSocket coupler(endpoint);
+  std::thread dem(serve, coupler.endpoint(), "dem", 0);
+  await(coupler);
+  long long tick = 0;
+  for (auto _ : state) {
+    Envelope a;
+    a.mutable_advance()->set_until_tick(++tick);
+    coupler.send("dem", a);
+    benchmark::DoNotOptimize(await(coupler));
+  }
+  Envelope stop;
+  stop.mutable_shutdown();
+  coupler.send("dem", stop);
+  dem.join();
+}
+
+BENCHMARK_CAPTURE(round_trip, ipc, "ipc")->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_CAPTURE(round_trip, tcp, "tcp")->Unit(benchmark::kMicrosecond)->UseRealTime();
+void full_exchange(benchmark::State& state, const char* transport) { exchange(state, transport, true); }
+void parallel_exchange(benchmark::State& state, const char* transport) { exchange(state, transport, false); }
+
 BENCHMARK_CAPTURE(full_exchange, ipc, "ipc")->Arg(10374)->Arg(35640)->Arg(291914)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(full_exchange, tcp, "tcp")->Arg(10374)->Arg(35640)->Arg(291914)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(parallel_exchange, ipc, "ipc")->Arg(10374)->Arg(35640)->Arg(291914)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
