@@ -425,6 +425,7 @@ void Orchestrator::record_series() {
     const double eps = slab_porosity();
     out_->append("bed_porosity", eps);
     slab_porosity_.push_back(eps);
+    rms_speed_.push_back(rms_speed());
     dpdy_.push_back(g);
     dpdy_time_.push_back(time_.seconds(tick_));
   }
@@ -511,22 +512,29 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
     ps.set("max_final_residual", residual_max_);
   }
   if (!dpdy_.empty()) {
-    // Mean and standard deviation over the second half of the run (PAPER.md: time mean
-    // with one standard deviation).
+    // Means (and the gradient's standard deviation) over the second half of the run
+    // (PAPER.md: time mean with one standard deviation).
     const double half = 0.5 * time_.seconds(tick_);
-    double sum = 0.0, sum2 = 0.0;
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < dpdy_.size(); ++k)
-      if (dpdy_time_[k] >= half) { sum += dpdy_[k]; ++count; }
-    const double mean = count ? sum / static_cast<double>(count) : 0.0;
-    for (std::size_t k = 0; k < dpdy_.size(); ++k)
-      if (dpdy_time_[k] >= half) sum2 += (dpdy_[k] - mean) * (dpdy_[k] - mean);
+    auto second_half = [&](const std::vector<double>& series) {
+      std::vector<double> kept;
+      for (std::size_t k = 0; k < series.size(); ++k)
+        if (dpdy_time_[k] >= half) kept.push_back(series[k]);
+      return kept;
+    };
+    auto mean_of = [](const std::vector<double>& x) {
+      double sum = 0.0;
+      for (double v : x) sum += v;
+      return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
+    };
+    const std::vector<double> g = second_half(dpdy_);
+    const double mean = mean_of(g);
+    double sum2 = 0.0;
+    for (double v : g) sum2 += (v - mean) * (v - mean);
     j.set("dpdy_mean", mean);
-    j.set("dpdy_std", count > 1 ? std::sqrt(sum2 / static_cast<double>(count - 1)) : 0.0);
-    double eps = 0.0;
-    for (std::size_t k = 0; k < dpdy_.size(); ++k)
-      if (dpdy_time_[k] >= half) eps += slab_porosity_[k];
-    j.set("bed_porosity", count ? eps / static_cast<double>(count) : 0.0);
+    j.set("dpdy_std", g.size() > 1 ? std::sqrt(sum2 / static_cast<double>(g.size() - 1)) : 0.0);
+    j.set("bed_porosity", mean_of(second_half(slab_porosity_)));
+    // A lift-off indicator: a fixed bed is still, a fluidised one stirs.
+    j.set("rms_speed_mean", mean_of(second_half(rms_speed_)));
     j.set("initial_bed_porosity", slab_porosity_.front());
     j.set("inflow_velocity", scene_.gas.inflow_schedule.empty() ? scene_.gas.inflow_velocity
                                                                 : scene_.gas.inflow_schedule.back().second);

@@ -119,6 +119,7 @@ class Orchestrator {
   bool settled_ = false;
   std::vector<double> dpdy_;  ///< bed pressure gradient per coupling step [Pa/m]
   std::vector<double> dpdy_time_, slab_porosity_;
+  std::vector<double> rms_speed_;  ///< rms particle speed per coupling step [m/s]
 };
 
 }  // namespace cgc::coupler

@@ -128,7 +128,8 @@ def main():
         print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m at v0 = {b['v0']:g} m/s;"
               f" Ergun {b['ergun']:.5g} Pa/m (d = {1e3 * b['d']:.3g} mm, eps = {b['eps']:.4f}), bed weight {b['weight']:.5g} Pa/m"
               f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
-              f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm")
+              f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm"
+              + (f", mean rms particle speed {s['rms_speed_mean']:.3g} m/s" if "rms_speed_mean" in s else ""))
         columns = slab_columns(run) if s.get("drag_law") == "di_felice" and b["v0"] > 0 else None
         if columns:
             rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
