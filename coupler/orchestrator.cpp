@@ -476,7 +476,8 @@ void Orchestrator::write_summary(const std::string& status, const std::string& e
   const auto& traffic = socket_->stats();
   double waiting = dem_.wait_seconds + fluid_.wait_seconds;
   double service_compute = dem_.compute_seconds + fluid_.compute_seconds;
-  const double messaging = std::max(0.0, waiting - service_compute) + traffic.encode_seconds + traffic.decode_seconds;
+  // Decoding happens inside the waits; encoding and sending outside them.
+  const double messaging = std::max(0.0, waiting - service_compute) + traffic.encode_seconds;
   plumbing::Json j;
   j.set("status", status);
   if (!error.empty()) j.set("error", error);

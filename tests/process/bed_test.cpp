@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "process.hpp"
 
@@ -13,13 +12,6 @@ namespace cgc::test {
 namespace {
 
 constexpr double kRhoG = 1.2, kEta = 1.8e-5, kRhoS = 1000.0, kG = 9.81, kD = 0.006;
-
-/// A number from summary.json (flat key lookup; the test's own minimal reader).
-double summary_number(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": ");
-  if (at == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
-}
 
 /// Ergun (1952): dp/dy = (rho v0^2 / d) ((1 - eps) / eps^3) (150 eta (1 - eps) / (rho v0 d) + 1.75).
 double ergun(double v0, double eps) {
@@ -47,8 +39,8 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     ASSERT_EQ(f.status, 0) << f.output;
     const std::string s = read_file(dir + "/settle/summary.json");
     // PAPER.md Table 2: bulk packing 0.587 for the 6 mm bed, bed filled to about 0.2 m.
-    EXPECT_NEAR(summary_number(s, "bulk_packing_fraction"), 0.587, 0.02) << s;
-    EXPECT_NEAR(summary_number(s, "bed_height"), 0.20, 0.01) << s;
+    EXPECT_NEAR(json_number(s, "bulk_packing_fraction"), 0.587, 0.02) << s;
+    EXPECT_NEAR(json_number(s, "bed_height"), 0.20, 0.01) << s;
     EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
   }
   {
@@ -59,14 +51,23 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     // Felice's drag itself departs from Ergun by 4-9% at eps 0.41
     // (tests/coupling/test_ergun.cpp).
     const std::string s = run_bed(dir, "low", 0.6, 0.05);
-    const double eps = summary_number(s, "bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
+    const double eps = json_number(s, "bed_porosity"), dpdy = json_number(s, "dpdy_mean");
     ASSERT_GT(eps, 0.35);
     ASSERT_LT(eps, 0.45);
     RecordProperty("dpdy_low", std::to_string(dpdy));
     RecordProperty("ergun_low", std::to_string(ergun(0.6, eps)));
     EXPECT_NEAR(dpdy / ergun(0.6, eps), 1.0, 0.10) << s;
-    EXPECT_LT(summary_number(s, "worst_momentum_residual"), 1e-12) << s;
-    EXPECT_LT(summary_number(s, "worst_solid_volume_residual"), 1e-12) << s;
+    EXPECT_LT(json_number(s, "worst_momentum_residual"), 1e-12) << s;
+    EXPECT_LT(json_number(s, "worst_solid_volume_residual"), 1e-12) << s;
+    // The cost accounting: per_step_ms is wall_share in other units.
+    const double wall = json_number(s, "wall_seconds"), steps = json_number(s, "coupling_steps");
+    ASSERT_GT(steps, 0.0);
+    for (const char* part : {"dem", "fluid", "mapping", "forces", "messaging"}) {
+      const double share = json_number(s, part, "wall_share");
+      EXPECT_GT(share, 0.0) << part;
+      EXPECT_LT(share, 1.0) << part;
+      EXPECT_NEAR(json_number(s, part, "per_step_ms") * steps / 1e3, share * wall, 1e-9 * wall) << part;
+    }
   }
   {
     SCOPED_TRACE("above lift-off");
@@ -78,12 +79,12 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     // whole bed is blown up as one plug against the lid of the 0.3 m box, and the probes
     // then sit in the dilute rain below it: docs/RESULTS.md.)
     const std::string s = run_bed(dir, "high", 1.6, 1.0);
-    const double eps = summary_number(s, "initial_bed_porosity"), dpdy = summary_number(s, "dpdy_mean");
+    const double eps = json_number(s, "initial_bed_porosity"), dpdy = json_number(s, "dpdy_mean");
     const double weight = (1.0 - eps) * (kRhoS - kRhoG) * kG;
     RecordProperty("dpdy_high", std::to_string(dpdy));
     RecordProperty("bed_weight", std::to_string(weight));
     EXPECT_NEAR(dpdy / weight, 1.0, 0.15) << s;
-    EXPECT_GT(summary_number(s, "bed_height_growth"), 0.0) << s;  // it lifted
+    EXPECT_GT(json_number(s, "bed_height_growth"), 0.0) << s;  // it lifted
   }
 }
 

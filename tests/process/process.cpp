@@ -8,7 +8,9 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -92,6 +94,18 @@ bool alive(pid_t pid) {
   const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
   const auto close = stat.rfind(')');
   return close == std::string::npos || close + 2 >= stat.size() || stat[close + 2] != 'Z';
+}
+
+double json_number(const std::string& json, const std::string& key, const std::string& object) {
+  std::size_t from = 0;
+  if (!object.empty()) {
+    from = json.find("\"" + object + "\": ");
+    if (from == std::string::npos) return std::nan("");
+  }
+  const std::string tag = "\"" + key + "\": ";
+  const auto at = json.find(tag, from);
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(json.c_str() + at + tag.size(), nullptr);
 }
 
 }  // namespace cgc::test

@@ -27,6 +27,10 @@ std::string fresh_dir(const std::string& name);
 /// Reads a whole file ("" when missing).
 std::string read_file(const std::string& path);
 
+/// The number after `"key": ` in a summary.json text, searched after `"object": ` when
+/// `object` is given (the first match; NaN when missing). A minimal reader of the test's own.
+double json_number(const std::string& json, const std::string& key, const std::string& object = "");
+
 /// scripts/run started in the background (its own process group).
 class BackgroundRun {
  public:

@@ -29,10 +29,7 @@ TEST(Sweep, RunsEveryValueTabulatesThemAndKeepsFinishedRuns) {
   for (const char* v : {"1.8e-5", "3.6e-5"}) {
     const std::string summary = read_file(dir + "/viscosity_" + v + "/summary.json");
     EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << v;
-    const double mu = std::stod(v);
-    const auto at = summary.find("\"viscosity\": ");
-    ASSERT_NE(at, std::string::npos) << summary;
-    EXPECT_DOUBLE_EQ(std::stod(summary.substr(at + 13)), mu);
+    EXPECT_DOUBLE_EQ(json_number(summary, "viscosity", "gas"), std::stod(v));
   }
   const std::string csv = read_file(dir + "/sweep.csv");
   EXPECT_EQ(csv.rfind("value,status,", 0), 0u) << csv;
