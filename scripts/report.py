@@ -130,14 +130,18 @@ def main():
               f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
               f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm"
               + (f", mean rms particle speed {s['rms_speed_mean']:.3g} m/s" if "rms_speed_mean" in s else ""))
-        columns = slab_columns(run) if s.get("drag_law") == "di_felice" and b["v0"] > 0 else None
-        if columns:
+        if s.get("drag_law") == "di_felice" and b["v0"] > 0:
             rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
             uniform = di_felice_gradient(b["v0"], b["d"], b["eps"], rho_g, eta)
-            parallel = columns_gradient(columns, b["v0"], b["d"], rho_g, eta)
-            print(f"  Di Felice, uniform bed at eps: {uniform:.5g} Pa/m (measured / this {s['dpdy_mean'] / uniform:.3f});"
-                  f" the last frame's columns of cells in parallel: {parallel:.5g} Pa/m"
-                  f" (measured / this {s['dpdy_mean'] / parallel:.3f})")
+            line = f"  Di Felice, uniform bed at eps: {uniform:.5g} Pa/m (measured / this {s['dpdy_mean'] / uniform:.3f})"
+            # Only a smooth porosity field makes columns of cells in series a fair model:
+            # the centre scheme's cell-to-cell scatter would dominate each column's sum.
+            columns = slab_columns(run) if s.get("coupling", {}).get("porosity_scheme") == "smoothed" else None
+            if columns:
+                parallel = columns_gradient(columns, b["v0"], b["d"], rho_g, eta)
+                line += (f"; the last frame's columns of cells in parallel: {parallel:.5g} Pa/m"
+                         f" (measured / this {s['dpdy_mean'] / parallel:.3f})")
+            print(line)
     g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
     gas = s.get("gas", {})
     for pid, t in s.get("tracked", {}).items():
