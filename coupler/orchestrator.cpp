@@ -52,8 +52,8 @@ std::string Orchestrator::describe(const Peer& p) const {
   return s;
 }
 
-void Orchestrator::send(Peer& p, Envelope& e) {
-  if (!socket_->send(p.name, e)) throw ServiceFailure(describe(p) + " is not connected");
+void Orchestrator::send(Peer& p, Envelope& e, std::span<const plumbing::ArrayField> arrays) {
+  if (!socket_->send(p.name, e, arrays)) throw ServiceFailure(describe(p) + " is not connected");
 }
 
 Envelope Orchestrator::await(Peer& p, Envelope::BodyCase body, Tick tick) {
@@ -340,13 +340,14 @@ void Orchestrator::send_exchange_and_advance(Tick next) {
   map_particles();
   Envelope x;
   x.set_sim_tick(tick_);
-  wire::Exchange* ex = x.mutable_exchange();
+  x.mutable_exchange();
   const coupling::Exchange& exchange = force_model_->last_exchange();
-  plumbing::put(porosity_, ex->mutable_porosity());
-  plumbing::put(exchange.solid_velocity, ex->mutable_solid_velocity());  // beta-weighted (forces.hpp)
-  plumbing::put(exchange.beta, ex->mutable_beta());
+  const plumbing::ArrayField arrays[] = {
+      {wire::Exchange::kPorosityFieldNumber, porosity_},
+      {wire::Exchange::kSolidVelocityFieldNumber, exchange.solid_velocity},  // beta-weighted (forces.hpp)
+      {wire::Exchange::kBetaFieldNumber, exchange.beta}};
   mapping_seconds_ += seconds_between(t0, Clock::now());
-  send(fluid_, x);
+  send(fluid_, x, arrays);
   Envelope a;
   a.set_sim_tick(tick_);
   a.mutable_advance()->set_until_tick(next);
@@ -368,16 +369,17 @@ void Orchestrator::send_forces_and_advance(Tick next) {
       worst_momentum_residual_ = std::max(worst_momentum_residual_, force_model_->conservation().momentum_residual);
     Envelope fe;
     fe.set_sim_tick(tick_);
-    wire::Forces* wf = fe.mutable_forces();
+    fe.mutable_forces();
+    std::vector<plumbing::ArrayField> arrays;
     if (scene_.coupling.linearised_drag) {
-      plumbing::put(pf.pressure, wf->mutable_force());
-      plumbing::put(pf.beta, wf->mutable_beta());
-      plumbing::put(pf.gas_velocity, wf->mutable_gas_velocity());
+      arrays = {{wire::Forces::kForceFieldNumber, pf.pressure},
+                {wire::Forces::kBetaFieldNumber, pf.beta},
+                {wire::Forces::kGasVelocityFieldNumber, pf.gas_velocity}};
     } else {
-      plumbing::put(force_, wf->mutable_force());
+      arrays = {{wire::Forces::kForceFieldNumber, force_}};
     }
     forces_seconds_ += seconds_between(t0, Clock::now());
-    send(dem_, fe);
+    send(dem_, fe, arrays);
   }
   Envelope a;
   a.set_sim_tick(tick_);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,7 @@ class Orchestrator {
   Peer& peer(const std::string& name);
   std::string describe(const Peer& p) const;
   /// Sends to `p` or throws ServiceFailure.
-  void send(Peer& p, plumbing::Envelope& e);
+  void send(Peer& p, plumbing::Envelope& e, std::span<const plumbing::ArrayField> arrays = {});
   /// Waits for `p`'s answer of kind `body` stamped `tick`, or throws ServiceFailure.
   plumbing::Envelope await(Peer& p, plumbing::Envelope::BodyCase body, Tick tick);
   void take_state(const cgcosim::wire::State& s, bool with_radii);

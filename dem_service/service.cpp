@@ -14,7 +14,7 @@ using plumbing::Envelope;
 
 std::string DemService::program() const { return "dem_service 0.1.0"; }
 
-void DemService::setup(const wire::Setup& s, Envelope& answer) {
+void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!s.has_dem()) throw RunError("Setup for dem_service carries no DemSetup");
   const wire::DemSetup& d = s.dem();
   if (d.threads() > 0) omp_set_num_threads(d.threads());
@@ -58,16 +58,21 @@ void DemService::accept(const Envelope& data) {
     solver_->set_linearised_drag({}, {});
 }
 
-void DemService::advance(Tick from, Tick until, Envelope& answer) {
+void DemService::advance(Tick from, Tick until, plumbing::Reply& answer) {
   solver_->advance(until - from);
   fill_state(answer, false);
 }
 
-void DemService::fill_state(Envelope& answer, bool with_radii) const {
-  wire::State* st = answer.mutable_state();
-  plumbing::put(solver_->positions(), st->mutable_position());
-  plumbing::put(solver_->velocities(), st->mutable_velocity());
-  if (with_radii) plumbing::put(solver_->radii(), st->mutable_radius());
+void DemService::fill_state(plumbing::Reply& answer, bool with_radii) {
+  wire::State* st = answer.envelope.mutable_state();
+  position_ = solver_->positions();
+  velocity_ = solver_->velocities();
+  answer.arrays.emplace_back(wire::State::kPositionFieldNumber, position_);
+  answer.arrays.emplace_back(wire::State::kVelocityFieldNumber, velocity_);
+  if (with_radii) {
+    radius_ = solver_->radii();
+    answer.arrays.emplace_back(wire::State::kRadiusFieldNumber, radius_);
+  }
   const dem::Diagnostics diag = solver_->diagnostics();
   st->set_kinetic_energy(diag.kinetic_energy);
   st->set_max_overlap_ratio(diag.max_overlap_ratio);

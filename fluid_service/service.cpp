@@ -19,7 +19,7 @@ std::vector<std::string> FluidService::capabilities() const {
   return out;
 }
 
-void FluidService::setup(const wire::Setup& s, Envelope& answer) {
+void FluidService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!s.has_fluid()) throw RunError("Setup for fluid_service carries no FluidSetup");
   const wire::FluidSetup& f = s.fluid();
   if (f.threads() > 0) omp_set_num_threads(f.threads());
@@ -70,19 +70,19 @@ void FluidService::accept(const Envelope& data) {
   }
 }
 
-void FluidService::advance(Tick from, Tick until, Envelope& answer) {
+void FluidService::advance(Tick from, Tick until, plumbing::Reply& answer) {
   const double t = static_cast<double>(from) * tick_seconds_;
   const double dt = static_cast<double>(until - from) * tick_seconds_;
   last_ = model_->advance(t, dt, exchange_);
   fill_fields(answer);
 }
 
-void FluidService::fill_fields(Envelope& answer) const {
-  const fluid::Fields& f = model_->fields();
-  wire::Fields* out = answer.mutable_fields();
-  plumbing::put(f.velocity, out->mutable_velocity());
-  plumbing::put(f.pressure, out->mutable_pressure());
-  plumbing::put(f.pressure_gradient, out->mutable_pressure_gradient());
+void FluidService::fill_fields(plumbing::Reply& answer) const {
+  const fluid::Fields& f = model_->fields();  // the model's own arrays, sent from where they are
+  wire::Fields* out = answer.envelope.mutable_fields();
+  answer.arrays.emplace_back(wire::Fields::kVelocityFieldNumber, f.velocity);
+  answer.arrays.emplace_back(wire::Fields::kPressureFieldNumber, f.pressure);
+  answer.arrays.emplace_back(wire::Fields::kPressureGradientFieldNumber, f.pressure_gradient);
   out->set_iterations(last_.iterations);
   out->set_residual(last_.residual);
 }

@@ -12,12 +12,12 @@ class FluidService final : public plumbing::ServiceHandler {
   cgcosim::wire::Role role() const override { return cgcosim::wire::ROLE_FLUID; }
   std::string program() const override;
   std::vector<std::string> capabilities() const override;
-  void setup(const cgcosim::wire::Setup& setup, plumbing::Envelope& answer) override;
+  void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
-  void advance(Tick from, Tick until, plumbing::Envelope& answer) override;
+  void advance(Tick from, Tick until, plumbing::Reply& answer) override;
 
  private:
-  void fill_fields(plumbing::Envelope& answer) const;
+  void fill_fields(plumbing::Reply& answer) const;
   std::unique_ptr<fluid::Model> model_;
   fluid::Setup setup_;
   fluid::Exchange exchange_;

@@ -3,7 +3,8 @@
 // grid, with Advance messages, encoding, decoding and the receivers' array checks, in the
 // order of the serial scheme (full_exchange) and of the parallel one (parallel_exchange);
 // round_trip is the floor under both, one empty Advance and answer. The services are
-// threads here, but the sockets are real ipc:// or tcp:// loopback sockets.
+// threads here, but the sockets are real ipc:// or tcp:// loopback sockets, and the
+// arrays go out as the services and the coupler send them (ArrayField).
 //
 //   build/bench/messaging/bench_messaging --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -42,14 +43,17 @@ void serve(const std::string& endpoint, const std::string& role, std::size_t par
     Envelope a;
     a.set_sim_tick(e.advance().until_tick());
     if (role == "dem") {
-      put(x, a.mutable_state()->mutable_position());
-      put(v, a.mutable_state()->mutable_velocity());
+      a.mutable_state();
+      const ArrayField arrays[] = {{cgcosim::wire::State::kPositionFieldNumber, x},
+                                   {cgcosim::wire::State::kVelocityFieldNumber, v}};
+      s.send(a, arrays);
     } else {
-      put(u, a.mutable_fields()->mutable_velocity());
-      put(p, a.mutable_fields()->mutable_pressure());
-      put(dp, a.mutable_fields()->mutable_pressure_gradient());
+      a.mutable_fields();
+      const ArrayField arrays[] = {{cgcosim::wire::Fields::kVelocityFieldNumber, u},
+                                   {cgcosim::wire::Fields::kPressureFieldNumber, p},
+                                   {cgcosim::wire::Fields::kPressureGradientFieldNumber, dp}};
+      s.send(a, arrays);
     }
-    s.send(a);
   }
 }
 
@@ -78,10 +82,11 @@ void exchange(benchmark::State& state, const char* transport, bool serial) {
   long long tick = 0;
   for (auto _ : state) {
     Envelope x;
-    put(eps, x.mutable_exchange()->mutable_porosity());
-    put(us, x.mutable_exchange()->mutable_solid_velocity());
-    put(beta, x.mutable_exchange()->mutable_beta());
-    coupler.send("fluid", x);
+    x.mutable_exchange();
+    const ArrayField exchange_arrays[] = {{cgcosim::wire::Exchange::kPorosityFieldNumber, eps},
+                                          {cgcosim::wire::Exchange::kSolidVelocityFieldNumber, us},
+                                          {cgcosim::wire::Exchange::kBetaFieldNumber, beta}};
+    coupler.send("fluid", x, exchange_arrays);
     Envelope a;
     a.mutable_advance()->set_until_tick(++tick);
     coupler.send("fluid", a);
@@ -95,8 +100,9 @@ void exchange(benchmark::State& state, const char* transport, bool serial) {
     };
     if (serial) take(await(coupler));
     Envelope f;
-    put(force, f.mutable_forces()->mutable_force());
-    coupler.send("dem", f);
+    f.mutable_forces();
+    const ArrayField force_array[] = {{cgcosim::wire::Forces::kForceFieldNumber, force}};
+    coupler.send("dem", f, force_array);
     coupler.send("dem", a);
     take(await(coupler));
     if (!serial) take(await(coupler));

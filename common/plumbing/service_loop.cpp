@@ -95,14 +95,15 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     fn();
     compute += std::chrono::duration<double>(Clock::now() - t0).count();
   };
-  auto answer = [&](Envelope& e, Tick tick) {
+  auto answer = [&](Reply& r, Tick tick) {
+    Envelope& e = r.envelope;
     e.set_sim_tick(tick);
     if (wire::Timing* t = timing_of(e)) {
       t->set_compute_seconds(compute);
       t->set_total_seconds(std::chrono::duration<double>(Clock::now() - start).count());
     }
     compute = 0.0;
-    socket->send(e);
+    socket->send(e, r.arrays);
   };
 
   try {
@@ -142,7 +143,7 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
       switch (e.body_case()) {
         case Envelope::kSetup: {
           if (set_up) throw RunError("a second Setup arrived");
-          Envelope reply;
+          Reply reply;
           timed([&] { handler.setup(e.setup(), reply); });
           if (e.setup().receive_timeout_seconds() > 0.0)
             deadline = Millis(static_cast<long>(e.setup().receive_timeout_seconds() * 1000));
@@ -162,7 +163,7 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
             throw RunError("Advance from tick " + std::to_string(e.sim_tick()) + " to " +
                            std::to_string(until) + ", but this service is at tick " +
                            std::to_string(tick));
-          Envelope reply;
+          Reply reply;
           timed([&] { handler.advance(tick, until, reply); });
           tick = until;
           answer(reply, tick);

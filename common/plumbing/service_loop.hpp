@@ -11,6 +11,13 @@
 
 namespace cgc::plumbing {
 
+/// A service's answer: the envelope and the large arrays sent with it, which stay the
+/// handler's (see ArrayField: they must live until the next call to the handler).
+struct Reply {
+  Envelope envelope;
+  std::vector<ArrayField> arrays;
+};
+
 class ServiceHandler {
  public:
   virtual ~ServiceHandler() = default;
@@ -21,12 +28,12 @@ class ServiceHandler {
   /// What the service offers, announced in Hello (e.g. "model:uniform").
   virtual std::vector<std::string> capabilities() const { return {}; }
   /// Builds the solver from Setup and fills the first answer (State or Fields at tick 0).
-  virtual void setup(const cgcosim::wire::Setup& setup, Envelope& answer) = 0;
+  virtual void setup(const cgcosim::wire::Setup& setup, Reply& answer) = 0;
   /// Takes a data message held over the next Advance (Forces for DEM, Exchange for
   /// fluid). Throws RunError on a message it does not accept.
   virtual void accept(const Envelope& data) = 0;
   /// Advances from tick `from` to `until` and fills the answer.
-  virtual void advance(Tick from, Tick until, Envelope& answer) = 0;
+  virtual void advance(Tick from, Tick until, Reply& answer) = 0;
 };
 
 /// Parses the service command line (`--connect ENDPOINT [--log-level L]

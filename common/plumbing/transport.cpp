@@ -2,7 +2,11 @@
 
 #include <malloc.h>
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <zmq.hpp>
@@ -73,11 +77,55 @@ Ready wait_readable(zmq::socket_t& socket, zmq::socket_t& monitor, Clock::time_p
   }
 }
 
-/// Serialises straight into the ZeroMQ frame (one copy).
-zmq::message_t encode(const Envelope& e) {
-  zmq::message_t msg(e.ByteSizeLong());
-  if (!e.SerializeToArray(msg.data(), static_cast<int>(msg.size())))
-    throw RunError("cannot encode " + body_name(e));
+/// Serialises straight into the ZeroMQ frame (one copy), with `arrays` appended to the
+/// body as packed fields. Protobuf parsers accept a message's fields in any order, so the
+/// body is written as its serialised remainder followed by each array as tag, byte length
+/// and the raw little-endian doubles (docs/PROTOCOL.md, wire format).
+zmq::message_t encode(const Envelope& e, std::span<const ArrayField> arrays) {
+  if (arrays.empty()) {
+    zmq::message_t msg(e.ByteSizeLong());
+    if (!e.SerializeToArray(msg.data(), static_cast<int>(msg.size())))
+      throw RunError("cannot encode " + body_name(e));
+    return msg;
+  }
+  static_assert(std::endian::native == std::endian::little, "the wire's doubles are little-endian");
+  namespace pb = google::protobuf;
+  using pb::io::CodedOutputStream;
+  const pb::FieldDescriptor* body_field = Envelope::descriptor()->FindFieldByNumber(static_cast<int>(e.body_case()));
+  CGC_ASSERT(body_field != nullptr, "arrays need an envelope with a body");
+  const pb::Message& body = e.GetReflection()->GetMessage(e, body_field);
+  auto tag = [](int field) { return static_cast<std::uint32_t>(field) << 3 | 2u; };  // length-delimited
+  std::size_t body_size = body.ByteSizeLong();
+  for (const ArrayField& a : arrays) {
+    const pb::FieldDescriptor* f = body.GetDescriptor()->FindFieldByNumber(a.field);
+    CGC_ASSERT(f != nullptr && f->type() == pb::FieldDescriptor::TYPE_DOUBLE && f->is_packed() &&
+                   body.GetReflection()->FieldSize(body, f) == 0,
+               "an ArrayField must name an empty packed double field of the body");
+    const std::size_t bytes = a.count * sizeof(double);
+    body_size += CodedOutputStream::VarintSize32(tag(a.field)) + CodedOutputStream::VarintSize64(bytes) + bytes;
+  }
+  Envelope head = e;  // everything but the body (which holds no large array)
+  head.GetReflection()->ClearField(&head, body_field);
+  const std::size_t head_size = head.ByteSizeLong();
+  const std::size_t total = head_size + CodedOutputStream::VarintSize32(tag(body_field->number())) +
+                            CodedOutputStream::VarintSize64(body_size) + body_size;
+  zmq::message_t msg(total);
+  {
+    pb::io::ArrayOutputStream stream(msg.data(), static_cast<int>(total));
+    CodedOutputStream out(&stream);
+    head.SerializeWithCachedSizes(&out);
+    out.WriteTag(tag(body_field->number()));
+    out.WriteVarint64(body_size);
+    body.SerializeWithCachedSizes(&out);
+    for (const ArrayField& a : arrays) {
+      const std::size_t bytes = a.count * sizeof(double);
+      out.WriteTag(tag(a.field));
+      out.WriteVarint64(bytes);
+      out.WriteRaw(a.data, static_cast<int>(bytes));
+    }
+    if (out.HadError() || static_cast<std::size_t>(out.ByteCount()) != total)
+      throw RunError("cannot encode " + body_name(e) + " with its arrays");
+  }
   return msg;
 }
 
@@ -162,11 +210,11 @@ void close_monitored(std::unique_ptr<zmq::socket_t>& socket, std::unique_ptr<zmq
 
 CouplerSocket::~CouplerSocket() { close_monitored(socket_, monitor_); }
 
-bool CouplerSocket::send(const std::string& peer, Envelope& envelope) {
+bool CouplerSocket::send(const std::string& peer, Envelope& envelope, std::span<const ArrayField> arrays) {
   const auto t0 = Clock::now();
   envelope.set_protocol_version(kProtocolVersion);
   envelope.set_sequence(++sent_[peer]);
-  zmq::message_t body = encode(envelope);
+  zmq::message_t body = encode(envelope, arrays);
   const std::size_t bytes = body.size();
   try {
     socket_->send(zmq::buffer(peer), zmq::send_flags::sndmore);
@@ -244,11 +292,11 @@ ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& rol
 
 ServiceSocket::~ServiceSocket() { close_monitored(socket_, monitor_); }
 
-void ServiceSocket::send(Envelope& envelope) {
+void ServiceSocket::send(Envelope& envelope, std::span<const ArrayField> arrays) {
   const auto t0 = Clock::now();
   envelope.set_protocol_version(kProtocolVersion);
   envelope.set_sequence(++sent_);
-  zmq::message_t body = encode(envelope);
+  zmq::message_t body = encode(envelope, arrays);
   stats_.bytes_sent += body.size();
   socket_->send(body, zmq::send_flags::none);
   stats_.messages_sent++;

@@ -9,9 +9,12 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "cgcosim.pb.h"
+#include "core/vec3.hpp"
 
 namespace zmq {
 class context_t;
@@ -22,6 +25,21 @@ namespace cgc::plumbing {
 
 using Envelope = cgcosim::wire::Envelope;
 using Millis = std::chrono::milliseconds;
+
+/// A packed double field of an envelope's body, written into the ZeroMQ frame straight
+/// from its owner's memory when the envelope is sent: one copy fewer than packing it into
+/// the envelope first (plumbing::put), for the large arrays of every coupling step. The
+/// envelope leaves the field empty; the bytes on the wire parse to the same message. The
+/// memory must stay valid until send() returns.
+struct ArrayField {
+  ArrayField(int field_number, const std::vector<double>& values)
+      : field(field_number), data(values.data()), count(values.size()) {}
+  ArrayField(int field_number, const std::vector<Vec3>& values)
+      : field(field_number), data(values.data()), count(3 * values.size()) {}
+  int field;         ///< field number in the body message (e.g. State::kPositionFieldNumber)
+  const void* data;  ///< `count` doubles
+  std::size_t count;
+};
 
 /// The protocol version this build speaks.
 constexpr std::uint32_t kProtocolVersion = cgcosim::wire::PROTOCOL_VERSION_CURRENT;
@@ -69,9 +87,10 @@ class CouplerSocket {
   /// The bound endpoint (for tcp://host:0, with the port the system chose).
   const std::string& endpoint() const { return endpoint_; }
 
-  /// Sends to `peer`, stamping protocol version and this link's next sequence number.
-  /// Returns false when the peer is not (or no longer) connected.
-  bool send(const std::string& peer, Envelope& envelope);
+  /// Sends to `peer`, stamping protocol version and this link's next sequence number,
+  /// with `arrays` written into the envelope's body. Returns false when the peer is not
+  /// (or no longer) connected.
+  bool send(const std::string& peer, Envelope& envelope, std::span<const ArrayField> arrays = {});
 
   /// Waits up to `deadline` for a message from any peer, or for a known peer to drop.
   Incoming receive(Millis deadline);
@@ -98,8 +117,9 @@ class ServiceSocket {
   ServiceSocket(const ServiceSocket&) = delete;
   ServiceSocket& operator=(const ServiceSocket&) = delete;
 
-  /// Sends to the coupler, stamping version and sequence number.
-  void send(Envelope& envelope);
+  /// Sends to the coupler, stamping version and sequence number, with `arrays` written
+  /// into the envelope's body.
+  void send(Envelope& envelope, std::span<const ArrayField> arrays = {});
 
   /// Waits up to `deadline` for the coupler's next message, or for its connection to drop.
   Incoming receive(Millis deadline);

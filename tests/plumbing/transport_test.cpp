@@ -17,6 +17,8 @@
 namespace cgc::plumbing {
 namespace {
 
+namespace wire = cgcosim::wire;
+
 std::string unique_endpoint(const char* kind) {
   static std::atomic<int> n{0};
   return std::string(kind) + "cgc-test-" + std::to_string(getpid()) + "-" + std::to_string(n++);
@@ -119,6 +121,57 @@ TEST(Transport, ClosedPeerIsReportedLostOverIpc) {
   EXPECT_EQ(in.kind, Incoming::Kind::kPeerLost);
   EXPECT_EQ(in.peer, "dem");
   std::remove(path.c_str());
+}
+
+// Arrays written from the sender's memory (ArrayField) arrive as the same message as
+// arrays packed into the envelope: the scalar fields of the body and of the envelope, and
+// every value bit for bit, both directions, with an empty array among them.
+TEST(Transport, ArraysSentFromTheirOwnMemoryArriveAsIfPacked) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  ServiceSocket dem(coupler.endpoint(), "dem");
+  const std::vector<Vec3> x = {{0.01, 0.2, -0.0}, {1e-300, 3.0, 0.5}, {-7.25, 1e300, 2.0}};
+  const std::vector<double> r = {0.003, 0.0025, 0.001}, none;
+
+  Envelope packed;
+  packed.set_sim_tick(77);
+  wire::State* ps = packed.mutable_state();
+  put(x, ps->mutable_position());
+  put(x, ps->mutable_velocity());
+  put(r, ps->mutable_radius());
+  ps->set_kinetic_energy(1.5);
+  ps->set_steps_done(123456789);
+  ps->mutable_timing()->set_compute_seconds(0.25);
+  dem.send(packed);
+  const Incoming a = coupler.receive(Millis(2000));
+  ASSERT_EQ(a.kind, Incoming::Kind::kMessage) << a.detail;
+
+  Envelope bare;
+  bare.set_sim_tick(77);
+  wire::State* bs = bare.mutable_state();
+  bs->set_kinetic_energy(1.5);
+  bs->set_steps_done(123456789);
+  bs->mutable_timing()->set_compute_seconds(0.25);
+  const ArrayField arrays[] = {{wire::State::kPositionFieldNumber, x},
+                               {wire::State::kVelocityFieldNumber, x},
+                               {wire::State::kRadiusFieldNumber, r}};
+  dem.send(bare, arrays);
+  const Incoming b = coupler.receive(Millis(2000));
+  ASSERT_EQ(b.kind, Incoming::Kind::kMessage) << b.detail;
+  EXPECT_EQ(b.envelope.sequence(), a.envelope.sequence() + 1);
+  Envelope same = b.envelope;
+  same.set_sequence(a.envelope.sequence());
+  EXPECT_EQ(same.SerializeAsString(), a.envelope.SerializeAsString());  // every field, bit for bit
+
+  Envelope forces;
+  forces.mutable_forces();
+  const ArrayField force[] = {{wire::Forces::kForceFieldNumber, x}, {wire::Forces::kBetaFieldNumber, none}};
+  ASSERT_TRUE(coupler.send("dem", forces, force));
+  const Incoming c = dem.receive(Millis(2000));
+  ASSERT_EQ(c.kind, Incoming::Kind::kMessage) << c.detail;
+  ASSERT_TRUE(c.envelope.has_forces());
+  EXPECT_EQ(c.envelope.forces().beta_size(), 0);
+  const auto got = get_vec3(c.envelope.forces().force(), 3, "force");
+  EXPECT_EQ(std::memcmp(got.data(), x.data(), 3 * sizeof(Vec3)), 0);
 }
 
 TEST(Arrays, WrongSizeAndNonFiniteValuesAreRefused) {
