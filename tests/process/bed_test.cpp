@@ -59,6 +59,9 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     EXPECT_NEAR(dpdy / ergun(0.6, eps), 1.0, 0.10) << s;
     EXPECT_LT(json_number(s, "worst_momentum_residual"), 1e-12) << s;
     EXPECT_LT(json_number(s, "worst_solid_volume_residual"), 1e-12) << s;
+    // A fixed bed: its grains creep at well under a few mm/s (measured: 0.7 mm/s while the
+    // gas starts up).
+    EXPECT_LT(json_number(s, "rms_speed_mean"), 5e-3) << s;
     // The cost accounting: per_step_ms is wall_share in other units.
     const double wall = json_number(s, "wall_seconds"), steps = json_number(s, "coupling_steps");
     ASSERT_GT(steps, 0.0);
@@ -85,6 +88,8 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     RecordProperty("bed_weight", std::to_string(weight));
     EXPECT_NEAR(dpdy / weight, 1.0, 0.15) << s;
     EXPECT_GT(json_number(s, "bed_height_growth"), 0.0) << s;  // it lifted
+    // and it stirs: bubbles carry grains at tens of cm/s (measured: 0.16 m/s rms).
+    EXPECT_GT(json_number(s, "rms_speed_mean"), 5e-2) << s;
   }
 }
 
