@@ -101,6 +101,7 @@ zmq::message_t encode(const Envelope& e, std::span<const ArrayField> arrays) {
     CGC_ASSERT(f != nullptr && f->type() == pb::FieldDescriptor::TYPE_DOUBLE && f->is_packed() &&
                    body.GetReflection()->FieldSize(body, f) == 0,
                "an ArrayField must name an empty packed double field of the body");
+    if (a.count == 0) continue;  // an empty packed field is simply absent
     const std::size_t bytes = a.count * sizeof(double);
     body_size += CodedOutputStream::VarintSize32(tag(a.field)) + CodedOutputStream::VarintSize64(bytes) + bytes;
   }
@@ -118,6 +119,7 @@ zmq::message_t encode(const Envelope& e, std::span<const ArrayField> arrays) {
     out.WriteVarint64(body_size);
     body.SerializeWithCachedSizes(&out);
     for (const ArrayField& a : arrays) {
+      if (a.count == 0) continue;
       const std::size_t bytes = a.count * sizeof(double);
       out.WriteTag(tag(a.field));
       out.WriteVarint64(bytes);
