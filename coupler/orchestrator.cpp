@@ -348,10 +348,14 @@ void Orchestrator::send_exchange_and_advance(Tick next) {
       {wire::Exchange::kBetaFieldNumber, exchange.beta}};
   mapping_seconds_ += seconds_between(t0, Clock::now());
   send(fluid_, x, arrays);
+  send_advance(fluid_, next);
+}
+
+void Orchestrator::send_advance(Peer& p, Tick next) {
   Envelope a;
   a.set_sim_tick(tick_);
   a.mutable_advance()->set_until_tick(next);
-  send(fluid_, a);
+  send(p, a);
 }
 
 void Orchestrator::send_forces_and_advance(Tick next) {
@@ -381,10 +385,7 @@ void Orchestrator::send_forces_and_advance(Tick next) {
     forces_seconds_ += seconds_between(t0, Clock::now());
     send(dem_, fe, arrays);
   }
-  Envelope a;
-  a.set_sim_tick(tick_);
-  a.mutable_advance()->set_until_tick(next);
-  send(dem_, a);
+  send_advance(dem_, next);
 }
 
 void Orchestrator::coupling_step() {

@@ -53,6 +53,8 @@ class Orchestrator {
   void send_exchange_and_advance(Tick next);
   /// Computes the fluid forces (fluid runs), sends Forces and Advance to the DEM.
   void send_forces_and_advance(Tick next);
+  /// Advance from tick_ to `next` for `p`.
+  void send_advance(Peer& p, Tick next);
   void record_series();
   void write_frame();
   void write_bed() const;

@@ -32,6 +32,11 @@ def ergun(v0, d, eps, rho_g, eta):
     return (rho_g * v0 * v0 / d) * ((1 - eps) / eps ** 3) * (150 * eta * (1 - eps) / (rho_g * v0 * d) + 1.75)
 
 
+def gravity(s):
+    """|g| [m/s^2] of a run, from its summary."""
+    return math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+
+
 def di_felice_gradient(v0, d, eps, rho_g, eta):
     """Pressure gradient [Pa/m] of a uniform fixed bed under Di Felice's drag (1994) at
     superficial velocity v0: (1 - eps) F_d / (eps V_p), with
@@ -97,7 +102,7 @@ def bed_figures(s):
     the porosity as packed (lift-off, PAPER.md §4)."""
     eps, d, v0 = s["bed_porosity"], s["fine_diameter"], s["inflow_velocity"]
     rho_g, eta = s["gas"]["density"], s["gas"]["viscosity"]
-    g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+    g = gravity(s)
     return {"v0": v0, "d": d, "eps": eps, "ergun": ergun(v0, d, eps, rho_g, eta),
             "weight": (1 - s["initial_bed_porosity"]) * (s["particle_density"] - rho_g) * g}
 
@@ -142,7 +147,7 @@ def main():
                 line += (f"; the last frame's columns of cells in parallel: {parallel:.5g} Pa/m"
                          f" (measured / this {s['dpdy_mean'] / parallel:.3f})")
             print(line)
-    g = math.sqrt(sum(c * c for c in s.get("gravity", [0, -9.81, 0])))
+    g = gravity(s)
     gas = s.get("gas", {})
     for pid, t in s.get("tracked", {}).items():
         v = t["final_velocity"]

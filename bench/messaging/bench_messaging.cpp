@@ -57,6 +57,14 @@ void serve(const std::string& endpoint, const std::string& role, std::size_t par
   }
 }
 
+/// An endpoint for the coupler to bind: a fresh ipc path per benchmark run (the previous
+/// run's may linger), or a tcp port the system picks.
+std::string bench_endpoint(const char* transport) {
+  static int run = 0;
+  if (std::string(transport) != "ipc") return "tcp://127.0.0.1:*";
+  return "ipc:///tmp/cgc-bench-" + std::to_string(getpid()) + "-" + std::to_string(run++) + ".sock";
+}
+
 Envelope await(CouplerSocket& c) {
   Incoming in = c.receive(Millis(30000));
   if (in.kind != Incoming::Kind::kMessage)
@@ -69,10 +77,7 @@ Envelope await(CouplerSocket& c) {
 // parallel scheme).
 void exchange(benchmark::State& state, const char* transport, bool serial) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  static int run = 0;  // a fresh ipc path per run: the previous run's may linger
-  const std::string endpoint = std::string(transport) == "ipc"
-                                   ? "ipc:///tmp/cgc-bench-" + std::to_string(getpid()) + "-" + std::to_string(run++) + ".sock"
-                                   : "tcp://127.0.0.1:*";
+  const std::string endpoint = bench_endpoint(transport);
   CouplerSocket coupler(endpoint);
   std::thread dem(serve, coupler.endpoint(), "dem", n), fluid(serve, coupler.endpoint(), "fluid", n);
   await(coupler);
@@ -119,10 +124,7 @@ void exchange(benchmark::State& state, const char* transport, bool serial) {
 
 // The floor under full_exchange: one Advance out and an empty State back, no arrays.
 void round_trip(benchmark::State& state, const char* transport) {
-  static int run = 0;
-  const std::string endpoint = std::string(transport) == "ipc"
-                                   ? "ipc:///tmp/cgc-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(run++) + ".sock"
-                                   : "tcp://127.0.0.1:*";
+  const std::string endpoint = bench_endpoint(transport);
   CouplerSocket coupler(endpoint);
   std::thread dem(serve, coupler.endpoint(), "dem", 0);
   await(coupler);

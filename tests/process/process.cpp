@@ -31,7 +31,10 @@ Finished run_command(const std::string& command, int limit_seconds) {
 }
 
 std::string coupler_exe() { return std::string(CGC_BINARY_DIR) + "/coupler/coupler"; }
-std::string run_script() { return "env BUILD_DIR=" + std::string(CGC_BINARY_DIR) + " " + CGC_SOURCE_DIR + "/scripts/run"; }
+std::string script(const std::string& name) {
+  return "env BUILD_DIR=" + std::string(CGC_BINARY_DIR) + " " + CGC_SOURCE_DIR + "/scripts/" + name;
+}
+std::string run_script() { return script("run"); }
 std::string scene_path(const std::string& name) { return std::string(CGC_SOURCE_DIR) + "/scenes/" + name; }
 
 std::string fresh_dir(const std::string& name) {

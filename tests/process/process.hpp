@@ -19,6 +19,8 @@ Finished run_command(const std::string& command, int limit_seconds = 300);
 /// The coupler executable, scripts/run, and a scene, by path.
 std::string coupler_exe();
 std::string run_script();
+/// A command running scripts/`name` on this build.
+std::string script(const std::string& name);
 std::string scene_path(const std::string& name);
 
 /// A fresh empty directory under the test temp dir.

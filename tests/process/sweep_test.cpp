@@ -9,10 +9,6 @@
 namespace cgc::test {
 namespace {
 
-std::string sweep_script() {
-  return "env BUILD_DIR=" + std::string(CGC_BINARY_DIR) + " " + CGC_SOURCE_DIR + "/scripts/sweep";
-}
-
 long long mtime_ns(const std::string& path) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) return -1;
@@ -21,7 +17,7 @@ long long mtime_ns(const std::string& path) {
 
 TEST(Sweep, RunsEveryValueTabulatesThemAndKeepsFinishedRuns) {
   const std::string dir = fresh_dir("sweep");
-  const std::string cmd = sweep_script() + " " + scene_path("falling_particle.yaml") +
+  const std::string cmd = script("sweep") + " " + scene_path("falling_particle.yaml") +
                           " gas.viscosity=1.8e-5,3.6e-5 --out " + dir + " --set run.duration=0.05";
   const Finished first = run_command(cmd, 120);
   ASSERT_EQ(first.status, 0) << first.output;
@@ -46,7 +42,7 @@ TEST(Sweep, RunsEveryValueTabulatesThemAndKeepsFinishedRuns) {
 
 TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
   const std::string dir = fresh_dir("sweep_bad");
-  const Finished f = run_command(sweep_script() + " " + scene_path("falling_particle.yaml") +
+  const Finished f = run_command(script("sweep") + " " + scene_path("falling_particle.yaml") +
                                      " gas.viscosity=1.8e-5,-1 --out " + dir, 60);
   EXPECT_EQ(f.status, 2) << f.output;
   EXPECT_NE(f.output.find("gas.viscosity"), std::string::npos) << f.output;
