@@ -70,23 +70,23 @@ void validate(const Params& p, const std::vector<Particle>& particles) {
     throw InputError(field, m.str());
   };
   const ContactParams& c = p.contact;
-  if (!(c.k_n > 0.0) || !std::isfinite(c.k_n)) bad("dem.contact.k_n", "must be > 0 N/m", c.k_n);
+  if (!(c.k_n > 0.0) || !std::isfinite(c.k_n)) bad("dem.stiffness", "must be > 0 N/m", c.k_n);
   if (!(c.restitution > 0.0 && c.restitution <= 1.0))
-    bad("dem.contact.restitution", "must be in (0, 1]", c.restitution);
+    bad("dem.restitution", "must be in (0, 1]", c.restitution);
   if (!(c.friction >= 0.0) || !std::isfinite(c.friction))
-    bad("dem.contact.friction", "must be >= 0", c.friction);
+    bad("dem.friction", "must be >= 0", c.friction);
   if (!(c.k_t_ratio > 0.0) || !std::isfinite(c.k_t_ratio))
-    bad("dem.contact.k_t_ratio", "must be > 0", c.k_t_ratio);
+    bad("dem.tangential_stiffness_ratio", "must be > 0", c.k_t_ratio);
   if (!(c.damping_t_ratio >= 0.0) || !std::isfinite(c.damping_t_ratio))
-    bad("dem.contact.damping_t_ratio", "must be >= 0", c.damping_t_ratio);
+    bad("dem.tangential_damping_ratio", "must be >= 0", c.damping_t_ratio);
   if (!(p.skin >= 0.0) || !std::isfinite(p.skin)) bad("dem.skin", "must be >= 0 m", p.skin);
   if (p.threads < 0) bad("dem.threads", "must be >= 0", p.threads);
   if (particles.size() >= std::numeric_limits<std::uint32_t>::max())
-    bad("dem.particles", "too many particles", static_cast<double>(particles.size()));
+    bad("particles", "too many particles", static_cast<double>(particles.size()));
   double r_max = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const Particle& q = particles[i];
-    const std::string at = "dem.particles[" + std::to_string(i) + "]";
+    const std::string at = "particles[" + std::to_string(i) + "]";
     if (!(q.radius > 0.0) || !std::isfinite(q.radius)) bad(at + ".radius", "must be > 0 m", q.radius);
     if (!(q.density > 0.0) || !std::isfinite(q.density))
       bad(at + ".density", "must be > 0 kg/m^3", q.density);

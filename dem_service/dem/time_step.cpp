@@ -15,7 +15,7 @@ namespace {
 
 // Lightest particle mass [kg].
 double lightest_mass(const std::vector<Particle>& particles, const char* who) {
-  if (particles.empty()) throw InputError("dem.particles", std::string(who) + " needs at least one particle");
+  if (particles.empty()) throw InputError("particles", std::string(who) + " needs at least one particle");
   double m = std::numeric_limits<double>::infinity();
   for (const Particle& p : particles)
     m = std::min(m, p.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius);

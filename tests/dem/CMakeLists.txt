@@ -11,5 +11,6 @@ cgc_add_gtest(dem_core_tests
     test_friction.cpp
     test_lattice.cpp
     test_time_step.cpp
+    test_validation.cpp
   LIBS dem_core cgc_core
   LABELS dem)
