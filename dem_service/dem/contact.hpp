@@ -1,38 +1,69 @@
 #pragma once
-// The contact law of PAPER.md §2, shared by particle pairs and walls: a linear
-// spring-dashpot normal force and an incremental tangential spring-dashpot limited by
-// Coulomb friction (Cundall & Strack 1979, Geotechnique 29:47; the history handling as
-// in LAMMPS pair gran/hooke/history, Brilliantov et al. 1996 / Silbert et al. 2001).
+// Contact laws: what dem_core needs from a law, and the registry of those it is compiled
+// for. The solver picks its law by name (Params::contact_law, scene key dem.contact_law)
+// once per Solver; every pass over the contacts is compiled for that law's type, so the
+// contact loop calls the law's kernel inline, with no virtual call per contact (one
+// virtual call per advance(), solver.cpp).
 //
-// The normal force is not clipped at zero: the dashpot may pull briefly at the end of a
-// contact. That keeps the analytic restitution e and contact time t_c of PAPER.md §2 exact
-// (they are those of the damped oscillator released at zero overlap).
-#include <cmath>
+// The contract of a law. A law is a copyable type L, written in one header of its own
+// (dem/linear_spring_dashpot.hpp is the first), that provides:
+//
+//   static L from(const ContactParams& c);
+//       The coefficients that are the same for every contact, derived from the user's
+//       parameters. `c` has passed checked_law() (k_n > 0, e in (0, 1], mu >= 0, ...);
+//       a law that reads more may throw InputError naming the scene key.
+//
+//   struct Pair;  Pair pair(double m_eff, double r_eff) const;
+//       The constants of one contact that depend on its two bodies, for a pair of
+//       effective mass m_eff = m_i m_j / (m_i + m_j) [kg] and effective radius
+//       r_eff = r_i r_j / (r_i + r_j) [m]; a wall contact passes the particle's m and r
+//       (an infinitely heavy, flat wall). The solver computes them for every listed pair
+//       at each neighbour-list rebuild and keeps them in a vector of Pair, and for each
+//       wall contact when it is met: put there what would otherwise cost a division or a
+//       square root per contact and step.
+//
+//   ContactForce force(const Pair& pair, const Vec3& n, double delta, const Vec3& v_rel,
+//                      const Vec3& v_move, Vec3& xi, double dt_hist) const;
+//       The kernel: the force on body i of a contact with unit normal `n` (pointing from
+//       the other body to i) and overlap `delta` > 0 [m]. `v_rel` [m/s] is the velocity
+//       of i's contact point relative to the other body's at the end of the step
+//       (predicted, for the dashpots; solver.cpp); `v_move` [m/s] is the same at mid-step,
+//       which is what moves the positions over `dt_hist` [s] (0 at set-up: no step
+//       behind). `xi` [m] is the contact's tangential history, owned by the solver: zero
+//       at first touch, carried over neighbour-list rebuilds (a zero xi is not carried),
+//       reset to zero when the bodies part; the law advances it and may reset it (sliding).
+//       The contact point is mid-overlap; the solver derives the torques from the
+//       returned tangential part. Called once per touching pair or wall per step, from
+//       several threads at once: it must not write anything but `xi`.
+//
+//   double elastic_energy(const Pair& pair, double delta, const Vec3& xi) const;
+//       The energy stored in a contact of overlap `delta` [m] and history `xi` [m] [J]
+//       (Diagnostics::elastic_energy).
+//
+//   static double contact_time(const ContactParams& c, double m_eff);
+//       The duration t_c [s] of a contact of effective mass `m_eff` [kg]: the default step
+//       is a fraction of t_c of the lightest pair (m_eff = m_min / 2).
+//
+//   static double stable_time_step(const ContactParams& c,
+//                                  const std::vector<Particle>& particles);
+//       The largest step [s] at which the solver's scheme (velocity Verlet, dashpots fed
+//       the predicted velocity; solver.cpp) stays stable for a dense packing of these
+//       particles. The solver refuses a larger dt.
+//       InputError on "particles" when there are none (lightest_mass does that).
+//
+// A new law (Hertz-Mindlin, a coarse-grain scaling of another law...) is that header plus
+// one registration line in contact_laws() (solver.cpp, beside the #include of the header):
+//   r.add("name", &law_entry<L>, "what it is");
+// The parameters it needs beyond ContactParams go into ContactParams, with their scene
+// keys.
+#include <memory>
+#include <vector>
 
+#include "core/registry.hpp"
 #include "core/vec3.hpp"
 #include "dem/solver.hpp"
 
 namespace cgc::dem {
-
-/// The coefficients of the contact law that are the same for every contact.
-struct ContactLaw {
-  double k_n = 0.0;             ///< normal stiffness [N/m]
-  double k_t = 0.0;             ///< tangential stiffness [N/m]
-  double two_zeta_sqrt_kn = 0.0;  ///< 2 zeta sqrt(k_n) [sqrt(N/m)]: C_n = it * sqrt(m_eff)
-  double c_t_ratio = 0.0;       ///< C_t / C_n [-]
-  double mu = 0.0;              ///< Coulomb friction coefficient [-]
-
-  /// Derives the law from the user's parameters.
-  static ContactLaw from(const ContactParams& c) {
-    ContactLaw law;
-    law.k_n = c.k_n;
-    law.k_t = c.k_t_ratio * c.k_n;
-    law.two_zeta_sqrt_kn = 2.0 * damping_ratio(c.restitution) * std::sqrt(c.k_n);
-    law.c_t_ratio = c.damping_t_ratio;
-    law.mu = c.friction;
-    return law;
-  }
-};
 
 /// Force on the first body of a contact [N] and its tangential part [N].
 struct ContactForce {
@@ -40,60 +71,33 @@ struct ContactForce {
   Vec3 tangential;
 };
 
-/// The normal damping C_n = 2 zeta sqrt(k_n m_eff) [kg/s] of a contact of effective mass
-/// `m_eff` [kg] (PAPER.md §2).
-inline double damping_of(const ContactLaw& law, double m_eff) {
-  return law.two_zeta_sqrt_kn * std::sqrt(m_eff);
-}
+/// The solver's state with its passes compiled for one law (solver.cpp; internal to
+/// dem_core).
+struct LawEngine;
 
-/// The force on body i of a contact with unit normal `n` (pointing from the other body
-/// to i), overlap `delta` [m] > 0 and normal damping `c_n` [kg/s] (damping_of). The dashpots see
-/// `v_rel` [m/s], the velocity of i's contact point relative to the other body's at the
-/// end of the step (predicted; solver.cpp); the tangential spring is advanced by the
-/// tangential part of `v_move` [m/s], the same relative velocity at mid-step, which is
-/// what moves the positions, times `dt_hist` [s].
-///
-/// `xi` [m] is the tangential spring of the contact (i's displacement relative to the
-/// other body, accumulated over the life of the contact). On entry it is the value after
-/// the previous step; it is first turned into the current tangent plane (projected, then
-/// rescaled to its old length, so a turning contact keeps its stored force), then
-/// advanced. When the trial force -k_t xi - C_t v_t exceeds mu |F_n| it is scaled back to
-/// the Coulomb bound and xi reset to the spring length that gives the bound (sliding).
-inline ContactForce contact_force(const ContactLaw& law, const Vec3& n, double delta,
-                                  const Vec3& v_rel, const Vec3& v_move, double c_n,
-                                  Vec3& xi, double dt_hist) {
-  const double vn = dot(v_rel, n);
-  const double fn = law.k_n * delta - c_n * vn;  // > 0 repulsive
-  const Vec3 vt = v_rel - vn * n;
+/// A contact law as the registry makes it: the functions of one law type L, bound by
+/// law_entry<L> (solver.cpp).
+struct ContactLawEntry {
+  /// L::contact_time: t_c [s] of a contact of effective mass `m_eff` [kg].
+  double (*contact_time)(const ContactParams& c, double m_eff) = nullptr;
+  /// L::stable_time_step: the stable bound [s] for a dense packing of `particles`.
+  double (*stable_time_step)(const ContactParams& c,
+                             const std::vector<Particle>& particles) = nullptr;
+  /// A solver (state and passes) for L with the coefficients L::from(c) (internal).
+  std::unique_ptr<LawEngine> (*engine)(const ContactParams& c) = nullptr;
+};
 
-  // Turn the stored spring into the current tangent plane, keeping its length: project,
-  // then rescale by 1 / sqrt(1 - q), q = (xi . n)^2 / |xi|^2. A contact turns by
-  // ~1e-4 rad a step, so q ~ 1e-8: there the series 1 + q/2 + 3q^2/8 is exact to
-  // round-off (next term 5q^3/16 < 3e-16 for q < 1e-5) and saves a square root.
-  const double xi2_old = dot(xi, xi);
-  if (xi2_old > 0.0) {
-    const double xn = dot(xi, n);
-    xi -= xn * n;
-    const double q = xn * xn / xi2_old;
-    if (q < 1e-5) {
-      xi *= 1.0 + q * (0.5 + 0.375 * q);
-    } else {
-      const double xi2_new = dot(xi, xi);
-      if (xi2_new > 0.0) xi *= std::sqrt(xi2_old / xi2_new);
-    }
-  }
-  xi += (v_move - dot(v_move, n) * n) * dt_hist;
+/// The contact laws by scene name (dem.contact_law): `linear_spring_dashpot`.
+const Registry<ContactLawEntry>& contact_laws();
 
-  const double c_t = law.c_t_ratio * c_n;
-  Vec3 ft = -law.k_t * xi - c_t * vt;
-  const double ft2 = dot(ft, ft);
-  const double limit = law.mu * std::fabs(fn);
-  if (ft2 > limit * limit) {
-    // Sliding: Coulomb bound, spring reset so that it alone (with the dashpot) gives it.
-    ft *= limit / std::sqrt(ft2);
-    xi = (ft + c_t * vt) * (-1.0 / law.k_t);
-  }
-  return {fn * n + ft, ft};
-}
+/// The law called `params.contact_law`, after checking the contact parameters: InputError
+/// on the scene key of the first bad one (dem.contact_law with the valid names, then
+/// dem.stiffness, dem.restitution, dem.friction, dem.tangential_stiffness_ratio,
+/// dem.tangential_damping_ratio), with the value.
+ContactLawEntry checked_law(const Params& params);
+
+/// The lightest particle mass [kg] (density x 4/3 pi r^3, as the solver's masses);
+/// InputError on "particles" naming `who` when there are none.
+double lightest_mass(const std::vector<Particle>& particles, const char* who);
 
 }  // namespace cgc::dem

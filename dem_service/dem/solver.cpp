@@ -17,6 +17,12 @@
 // (4 % at t_c / 20 for e = 0.5) and makes the contact time exact to 3e-4 at t_c / 20.
 // The linearised drag is integrated with the trapezoidal rule, implicitly in the second
 // half kick, so it is stable for any beta.
+//
+// The contact law (contact.hpp) is a template parameter: EngineFor<Law> is the solver's
+// state with the law and its per-pair constants, and its passes over the contacts
+// (rebuild, pair_forces, sum_forces, elastic_energy) are compiled for that law. The law is
+// chosen once per Solver (contact_laws(), below); a whole advance() is one virtual call and
+// the law's kernel is inline in the contact loop.
 #include "dem/solver.hpp"
 
 #include <omp.h>
@@ -31,6 +37,7 @@
 #include "core/error.hpp"
 #include "dem/bed.hpp"
 #include "dem/contact.hpp"
+#include "dem/linear_spring_dashpot.hpp"
 #include "dem/neighbour.hpp"
 #include "dem/reduce.hpp"
 #include "dem/walls.hpp"
@@ -63,22 +70,14 @@ void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int thr
   a.swap(out);
 }
 
-void validate(const Params& p, const std::vector<Particle>& particles) {
+// Checks `p` and `particles` (InputError on the scene key) and returns the law.
+ContactLawEntry validate(const Params& p, const std::vector<Particle>& particles) {
+  const ContactLawEntry law = checked_law(p);
   auto bad = [](const std::string& field, const std::string& what, double got) {
     std::ostringstream m;
     m << what << ", got " << got;
     throw InputError(field, m.str());
   };
-  const ContactParams& c = p.contact;
-  if (!(c.k_n > 0.0) || !std::isfinite(c.k_n)) bad("dem.stiffness", "must be > 0 N/m", c.k_n);
-  if (!(c.restitution > 0.0 && c.restitution <= 1.0))
-    bad("dem.restitution", "must be in (0, 1]", c.restitution);
-  if (!(c.friction >= 0.0) || !std::isfinite(c.friction))
-    bad("dem.friction", "must be >= 0", c.friction);
-  if (!(c.k_t_ratio > 0.0) || !std::isfinite(c.k_t_ratio))
-    bad("dem.tangential_stiffness_ratio", "must be > 0", c.k_t_ratio);
-  if (!(c.damping_t_ratio >= 0.0) || !std::isfinite(c.damping_t_ratio))
-    bad("dem.tangential_damping_ratio", "must be >= 0", c.damping_t_ratio);
   if (!(p.skin >= 0.0) || !std::isfinite(p.skin)) bad("dem.skin", "must be >= 0 m", p.skin);
   if (p.threads < 0) bad("dem.threads", "must be >= 0", p.threads);
   if (particles.size() >= std::numeric_limits<std::uint32_t>::max())
@@ -106,7 +105,7 @@ void validate(const Params& p, const std::vector<Particle>& particles) {
     }
   if (!(p.dt > 0.0) || !std::isfinite(p.dt)) bad("dem.time_step", "must be > 0 s", p.dt);
   if (!particles.empty()) {
-    const double bound = stable_time_step(c, particles);
+    const double bound = law.stable_time_step(p.contact, particles);
     if (p.dt > bound) {
       const double t_c = default_time_step(p, particles, 1.0);
       std::ostringstream m;
@@ -117,12 +116,13 @@ void validate(const Params& p, const std::vector<Particle>& particles) {
       throw InputError("dem.time_step", m.str());
     }
   }
+  return law;
 }
 
 }  // namespace
 
-struct Solver::Impl {
-  ContactLaw law;
+// The solver's state, whatever the contact law (internal to this file).
+struct SolverState {
   WallSet walls;
   Vec3 g;
   Walls box;
@@ -147,11 +147,7 @@ struct Solver::Impl {
   std::vector<Vec3> xi;     // tangential spring, i relative to j [m]
   std::vector<Vec3> pf;     // force on i [N] (j gets -pf)
   std::vector<Vec3> ptj;    // torque on j [N m]
-  std::vector<double> pcn;  // normal damping C_n of the pair [kg/s]
 
-  void rebuild();
-  void pair_forces(double dt_hist);
-  void sum_forces(double dt_hist, bool kick);
   double kick_drift();
   // Overlap of pair p [m] (<= 0: apart).
   double overlap(std::size_t p) const {
@@ -166,7 +162,57 @@ struct Solver::Impl {
   }
 };
 
-void Solver::Impl::rebuild() {
+// The solver for some contact law: its state and the passes that depend on the law, one
+// virtual call per advance() or diagnostics(), none per contact.
+struct LawEngine : SolverState {
+  virtual ~LawEngine() = default;
+  /// The first neighbour list and the forces at t = 0 (the state set up, nothing listed).
+  virtual void start() = 0;
+  /// Advances `steps` steps.
+  virtual void advance(Tick steps) = 0;
+  /// The energy stored in the contacts, pairs and walls [J] (Diagnostics).
+  virtual double elastic_energy(int threads) const = 0;
+};
+
+namespace {
+
+// The solver for the contact law `Law` (contact.hpp).
+template <typename Law>
+class EngineFor final : public LawEngine {
+ public:
+  explicit EngineFor(const ContactParams& c) : law(Law::from(c)) {}
+
+  void start() override {
+    rebuild();
+    // Forces at t = 0 for the first half kick; no spring increment (no step behind).
+    pair_forces(0.0);
+    sum_forces(0.0, false);
+  }
+
+  void advance(Tick steps) override {
+    const double trigger = 0.25 * skin * skin;  // (skin / 2)^2
+    for (Tick k = 0; k < steps; ++k) {
+      if (kick_drift() > trigger) rebuild();
+      pair_forces(dt);
+      sum_forces(dt, true);
+    }
+  }
+
+  double elastic_energy(int threads) const override;
+
+ private:
+  Law law;
+  std::vector<typename Law::Pair> pc;  // the law's constants of each listed pair
+
+  void rebuild();
+  void pair_forces(double dt_hist);
+  void sum_forces(double dt_hist, bool kick);
+};
+
+}  // namespace
+
+template <typename Law>
+void EngineFor<Law>::rebuild() {
   const std::size_t n = x.size();
   const CellGrid grid = make_grid(x, 2.0 * r_max + skin, nt);
   const std::vector<std::uint32_t> order = cell_order(grid, x, nt);
@@ -220,11 +266,11 @@ void Solver::Impl::rebuild() {
   xi.assign(np, Vec3{});
   pf.resize(np);
   ptj.resize(np);
-  pcn.resize(np);
+  pc.resize(np);
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t p = 0; p < np; ++p) {
     const std::uint32_t i = pairs.first[p], j = pairs.second[p];
-    pcn[p] = damping_of(law, m[i] * m[j] / (m[i] + m[j]));
+    pc[p] = law.pair(m[i] * m[j] / (m[i] + m[j]), r[i] * r[j] / (r[i] + r[j]));
     for (std::uint32_t q = carry_start[i]; q < carry_start[i + 1]; ++q)
       if (carry_partner[q] == j) {
         xi[p] = carry_xi[q];
@@ -235,7 +281,8 @@ void Solver::Impl::rebuild() {
   ++builds;
 }
 
-void Solver::Impl::pair_forces(double dt_hist) {
+template <typename Law>
+void EngineFor<Law>::pair_forces(double dt_hist) {
   const std::size_t n = x.size();
   const std::uint32_t* row = pairs.row_start.data();
   const std::uint32_t* second = pairs.second.data();
@@ -276,8 +323,7 @@ void Solver::Impl::pair_forces(double dt_hist) {
         const double ai = ri - hd, aj = r[j] - hd;
         const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
         const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-        const ContactForce f =
-            contact_force(law, nv, 2.0 * hd, v_rel, v_mid, pcn[p], xi[p], dt_hist);
+        const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
         // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
         const Vec3 nxt = cross(nv, f.tangential);
         fi += f.total;
@@ -291,7 +337,8 @@ void Solver::Impl::pair_forces(double dt_hist) {
   }
 }
 
-void Solver::Impl::sum_forces(double dt_hist, bool kick) {
+template <typename Law>
+void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
   const std::size_t n = x.size();
   const double h = 0.5 * dt;
 #pragma omp parallel for num_threads(nt) schedule(static)
@@ -318,7 +365,27 @@ void Solver::Impl::sum_forces(double dt_hist, bool kick) {
   }
 }
 
-double Solver::Impl::kick_drift() {
+template <typename Law>
+double EngineFor<Law>::elastic_energy(int threads) const {
+  const std::size_t n = x.size(), np = pairs.size();
+  double e = ordered_sum(np, threads, [&](std::size_t p) {
+    const double delta = overlap(p);
+    if (!(delta > 0.0)) return 0.0;
+    return law.elastic_energy(pc[p], delta, xi[p]);
+  });
+  e += ordered_sum(n, threads, [&](std::size_t i) {
+    double ei = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      double delta = 0.0, sign = 0.0;
+      if (walls.touch(a, x[i], r[i], delta, sign))
+        ei += law.elastic_energy(law.pair(m[i], r[i]), delta, xi_wall[i].axis[a]);
+    }
+    return ei;
+  });
+  return e;
+}
+
+double SolverState::kick_drift() {
   const std::size_t n = x.size();
   const double h = 0.5 * dt;
   double moved2 = 0.0;
@@ -337,13 +404,42 @@ double Solver::Impl::kick_drift() {
   return moved2;
 }
 
+namespace {
+
+// The registry entry of `Law`.
+template <typename Law>
+ContactLawEntry law_entry() {
+  ContactLawEntry e;
+  e.contact_time = &Law::contact_time;
+  e.stable_time_step = &Law::stable_time_step;
+  e.engine = [](const ContactParams& c) -> std::unique_ptr<LawEngine> {
+    return std::make_unique<EngineFor<Law>>(c);
+  };
+  return e;
+}
+
+}  // namespace
+
+const Registry<ContactLawEntry>& contact_laws() {
+  static const Registry<ContactLawEntry> registry = [] {
+    Registry<ContactLawEntry> r;
+    r.add("linear_spring_dashpot", &law_entry<LinearSpringDashpot>,
+          "linear spring-dashpot, Coulomb-limited tangential spring (PAPER.md §2)");
+    return r;
+  }();
+  return registry;
+}
+
+struct Solver::Impl {
+  std::unique_ptr<LawEngine> engine;  // the state and passes for params().contact_law
+};
+
 Solver::Solver(const Params& params, std::vector<Particle> particles)
     : params_(params), n_(particles.size()), impl_(std::make_unique<Impl>()) {
-  validate(params_, particles);
-  Impl& s = *impl_;
+  impl_->engine = validate(params_, particles).engine(params_.contact);
+  LawEngine& s = *impl_->engine;
   for (const Particle& p : particles) s.r_max = std::max(s.r_max, p.radius);
   if (params_.skin == 0.0) params_.skin = 0.2 * s.r_max;  // 0.1 x the largest diameter
-  s.law = ContactLaw::from(params_.contact);
   s.walls = WallSet::from(params_.walls);
   s.g = params_.gravity;
   s.box = params_.walls;
@@ -373,10 +469,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
   }
   s.vp = s.v;
   s.wp = s.w;
-  s.rebuild();
-  // Forces at t = 0 for the first half kick; no spring increment (no step behind).
-  s.pair_forces(0.0);
-  s.sum_forces(0.0, false);
+  s.start();
 }
 
 Solver::~Solver() = default;
@@ -385,13 +478,13 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 
 void Solver::set_external_forces(const std::vector<Vec3>& force) {
   CGC_ASSERT(force.size() == n_, "external force array has the wrong size");
-  Impl& s = *impl_;
+  LawEngine& s = *impl_->engine;
   for (std::size_t i = 0; i < n_; ++i) s.f_ext[s.slot[i]] = force[i];
 }
 
 void Solver::set_linearised_drag(const std::vector<double>& beta,
                                  const std::vector<Vec3>& gas_velocity) {
-  Impl& s = *impl_;
+  LawEngine& s = *impl_->engine;
   if (beta.empty() && gas_velocity.empty()) {
     s.drag = false;
     s.beta.clear();
@@ -411,14 +504,9 @@ void Solver::set_linearised_drag(const std::vector<double>& beta,
 
 void Solver::advance(Tick steps) {
   CGC_ASSERT(steps >= 0, "advance() takes a number of steps >= 0");
-  Impl& s = *impl_;
+  LawEngine& s = *impl_->engine;
   s.nt = thread_count(params_, n_);
-  const double trigger = 0.25 * s.skin * s.skin;  // (skin / 2)^2
-  for (Tick k = 0; k < steps; ++k) {
-    if (s.kick_drift() > trigger) s.rebuild();
-    s.pair_forces(s.dt);
-    s.sum_forces(s.dt, true);
-  }
+  s.advance(steps);
   steps_ += steps;
 }
 
@@ -431,15 +519,27 @@ std::vector<T> by_id(const std::vector<T>& a, const std::vector<std::uint32_t>& 
 }
 }  // namespace
 
-std::vector<Vec3> Solver::positions() const { return by_id(impl_->x, impl_->id); }
-std::vector<Vec3> Solver::velocities() const { return by_id(impl_->v, impl_->id); }
-std::vector<Vec3> Solver::angular_velocities() const { return by_id(impl_->w, impl_->id); }
-std::vector<double> Solver::radii() const { return by_id(impl_->r, impl_->id); }
-std::vector<double> Solver::masses() const { return by_id(impl_->m, impl_->id); }
-std::size_t Solver::neighbour_builds() const { return impl_->builds; }
+std::vector<Vec3> Solver::positions() const {
+  return by_id(impl_->engine->x, impl_->engine->id);
+}
+std::vector<Vec3> Solver::velocities() const {
+  return by_id(impl_->engine->v, impl_->engine->id);
+}
+std::vector<Vec3> Solver::angular_velocities() const {
+  return by_id(impl_->engine->w, impl_->engine->id);
+}
+std::vector<double> Solver::radii() const {
+  return by_id(impl_->engine->r, impl_->engine->id);
+}
+std::vector<double> Solver::masses() const {
+  return by_id(impl_->engine->m, impl_->engine->id);
+}
+std::size_t Solver::neighbour_builds() const {
+  return impl_->engine->builds;
+}
 
 std::vector<int> Solver::contact_counts() const {
-  const Impl& s = *impl_;
+  const LawEngine& s = *impl_->engine;
   std::vector<int> count(n_, 0);
   for (std::size_t p = 0; p < s.pairs.size(); ++p)
     if (s.touching(p)) {
@@ -450,29 +550,15 @@ std::vector<int> Solver::contact_counts() const {
 }
 
 Diagnostics Solver::diagnostics() const {
-  const Impl& s = *impl_;
+  const LawEngine& s = *impl_->engine;
   const int nt = thread_count(params_, n_);
   Diagnostics d;
   d.kinetic_energy = ordered_sum(n_, nt, [&](std::size_t i) {
     return 0.5 * s.m[i] * dot(s.v[i], s.v[i]) +
            0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
   });
-  const double k_n = s.law.k_n, k_t = s.law.k_t;
+  d.elastic_energy = s.elastic_energy(nt);
   const std::size_t np = s.pairs.size();
-  d.elastic_energy = ordered_sum(np, nt, [&](std::size_t p) {
-    const double delta = s.overlap(p);
-    if (!(delta > 0.0)) return 0.0;
-    return 0.5 * k_n * delta * delta + 0.5 * k_t * dot(s.xi[p], s.xi[p]);
-  });
-  d.elastic_energy += ordered_sum(n_, nt, [&](std::size_t i) {
-    double e = 0.0;
-    for (int a = 0; a < 3; ++a) {
-      double delta = 0.0, sign = 0.0;
-      if (s.walls.touch(a, s.x[i], s.r[i], delta, sign))
-        e += 0.5 * k_n * delta * delta + 0.5 * k_t * dot(s.xi_wall[i].axis[a], s.xi_wall[i].axis[a]);
-    }
-    return e;
-  });
   const double contacts = ordered_sum(np, nt, [&](std::size_t p) { return s.touching(p) ? 1.0 : 0.0; });
   d.mean_contacts = n_ > 0 ? 2.0 * contacts / static_cast<double>(n_) : 0.0;
   double worst = 0.0;  // max is order-independent

@@ -12,6 +12,7 @@
 // Results are bit-identical whatever the OpenMP thread count.
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/ticks.hpp"
@@ -20,16 +21,19 @@
 namespace cgc::dem {
 
 /// The contact law's parameters in physical terms (PAPER.md Table 1); damping and
-/// contact time are derived from them (see contact_time, normal_damping).
+/// contact time are derived from them by the law (contact.hpp, contact_time). The scene
+/// key of each is in its comment.
 struct ContactParams {
-  double k_n = 1.0e4;            ///< normal spring stiffness [N/m]
-  double restitution = 0.5;      ///< normal coefficient of restitution e, in (0, 1]
-  double friction = 0.1;         ///< Coulomb friction coefficient mu [-], >= 0
-  double k_t_ratio = 2.0 / 7.0;  ///< tangential stiffness k_t / k_n [-], > 0
-  /// Tangential damping C_t / C_n [-], >= 0. The default 2/7 gives the tangential
-  /// oscillator the damping ratio of the normal one when k_t = 2/7 k_n: a solid sphere's
-  /// tangential effective mass is 2/7 m_eff (1/m_t = 1/m_eff + a_i^2/I_i + a_j^2/I_j with
-  /// I = 2/5 m r^2), so k_t / m_t = k_n / m_eff and C_t / (2 sqrt(k_t m_t)) = zeta_n.
+  double k_n = 1.0e4;        ///< normal spring stiffness [N/m], > 0 (dem.stiffness)
+  double restitution = 0.5;  ///< normal restitution e, in (0, 1] (dem.restitution)
+  double friction = 0.1;     ///< Coulomb friction coefficient mu [-], >= 0 (dem.friction)
+  /// Tangential stiffness k_t / k_n [-], > 0 (dem.tangential_stiffness_ratio).
+  double k_t_ratio = 2.0 / 7.0;
+  /// Tangential damping C_t / C_n [-], >= 0 (dem.tangential_damping_ratio). The default
+  /// 2/7 gives the tangential oscillator the damping ratio of the normal one when
+  /// k_t = 2/7 k_n: a solid sphere's tangential effective mass is 2/7 m_eff
+  /// (1/m_t = 1/m_eff + a_i^2/I_i + a_j^2/I_j with I = 2/5 m r^2), so k_t / m_t = k_n / m_eff
+  /// and C_t / (2 sqrt(k_t m_t)) = zeta_n.
   double damping_t_ratio = 2.0 / 7.0;
 };
 
@@ -44,16 +48,22 @@ struct Walls {
 /// Everything the solver needs besides the particles.
 struct Params {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< [m/s^2]
-  ContactParams contact;          ///< the contact law, shared by pairs and walls
-  Walls walls;                    ///< the box
-  double dt = 0.0;                ///< DEM time step [s], in (0, stable_time_step]
+  /// The contact law by name, one of contact_laws() (contact.hpp; dem.contact_law).
+  std::string contact_law = "linear_spring_dashpot";
+  ContactParams contact;  ///< the contact law's parameters, shared by pairs and walls
+  Walls walls;            ///< the box (dem.walls)
+  /// DEM time step [s], in (0, stable_time_step] (dem.time_step).
+  double dt = 0.0;
   /// Verlet-list skin [m]: pairs closer than r_i + r_j + skin are listed; the list is
-  /// rebuilt when a particle has moved skin / 2. 0 picks 0.1 x the largest diameter.
+  /// rebuilt when a particle has moved skin / 2. 0 picks 0.1 x the largest diameter
+  /// (dem.skin).
   double skin = 0.0;
   /// false freezes every particle's spin (infinite moment of inertia): spheres then
-  /// slide like blocks. For tests against block answers and point-particle comparisons.
+  /// slide like blocks. For tests against block answers and point-particle comparisons
+  /// (dem.rotation).
   bool rotation = true;
-  int threads = 0;  ///< OpenMP threads; 0 uses the OpenMP default (omp_set_num_threads)
+  /// OpenMP threads; 0 uses the OpenMP default (omp_set_num_threads) (dem.threads).
+  int threads = 0;
 };
 
 /// One particle as given at set-up (or read back from a saved bed).
@@ -82,26 +92,19 @@ struct Diagnostics {
   double bed_height = 0.0;
 };
 
-/// Damping ratio zeta = -ln e / sqrt(pi^2 + ln^2 e) of a linear spring-dashpot that gives
-/// restitution `e` (PAPER.md §2; e.g. Tsuji, Tanaka & Ishida 1992).
-double damping_ratio(double restitution);
+/// Contact duration t_c [s] of a contact of effective mass `m_eff` [kg] under the law
+/// `params.contact_law` (InputError on dem.contact_law if unknown). For the linear
+/// spring-dashpot: t_c = pi / (omega_0 sqrt(1 - zeta^2)), omega_0 = sqrt(k_n / m_eff).
+double contact_time(const Params& params, double m_eff);
 
-/// Normal damping C_n = 2 zeta sqrt(k_n m_eff) [kg/s] of a pair of effective mass
-/// `m_eff` [kg] (PAPER.md §2). A wall contact uses m_eff = m.
-double normal_damping(const ContactParams& c, double m_eff);
-
-/// Contact duration of a linear spring-dashpot pair of effective mass `m_eff` [kg]
-/// (PAPER.md §2): t_c = pi / (omega_0 sqrt(1 - zeta^2)), omega_0 = sqrt(k_n / m_eff) [s].
-double contact_time(const ContactParams& c, double m_eff);
-
-/// Largest time step [s] that the integrator is held to be stable at for these
-/// particles: 2 (sqrt(1 + 4 zeta^2) - 2 zeta) / omega_max, the exact bound of the
-/// solver's scheme on a damped oscillator (time_step.cpp), with omega_max^2 = 2 Z k / m_min
-/// the Gershgorin bound of a particle of the lightest mass touching Z = 12 others (dense
-/// monodisperse packing), k = max(k_n, 7/2 k_t) (the tangential mode of a solid sphere
-/// has mass 2/7 m). About 0.118 t_c for e = 0.5. Throws InputError if `particles` is
-/// empty.
-double stable_time_step(const ContactParams& c, const std::vector<Particle>& particles);
+/// Largest time step [s] that the integrator is held to be stable at for these particles
+/// under the law `params.contact_law` (its stable_time_step; contact.hpp). For the linear
+/// spring-dashpot: 2 (sqrt(1 + 4 zeta^2) - 2 zeta) / omega_max, the exact bound of the
+/// solver's scheme on a damped oscillator, with omega_max^2 = 2 Z k / m_min the Gershgorin
+/// bound of a particle of the lightest mass touching Z = 12 others (dense monodisperse
+/// packing), k = max(k_n, 7/2 k_t); about 0.118 t_c for e = 0.5
+/// (linear_spring_dashpot.hpp). Throws InputError if `particles` is empty.
+double stable_time_step(const Params& params, const std::vector<Particle>& particles);
 
 /// The default DEM step [s]: `fraction` of the contact time of the stiffest, lightest pair
 /// (the two lightest particles: m_eff = m_min / 2). The paper-style default is t_c / 20.
@@ -109,12 +112,13 @@ double default_time_step(const Params& params, const std::vector<Particle>& part
                          double fraction = 1.0 / 20.0);
 
 /// The DEM solver: velocity-Verlet integration of translation and rotation with the
-/// contact law of contact.hpp, cell + Verlet-list neighbour search and OpenMP loops.
+/// contact law `params.contact_law` (contact.hpp), cell + Verlet-list neighbour search and
+/// OpenMP loops.
 class Solver {
  public:
-  /// Validates `params` and `particles` (InputError naming the field, e.g.
-  /// "dem.time_step" when dt exceeds stable_time_step, with the numbers) and computes
-  /// the initial contact forces.
+  /// Validates `params` and `particles` (InputError naming the scene key, e.g.
+  /// "dem.time_step" when dt exceeds stable_time_step, with the numbers; "particles[3].radius"
+  /// for a particle's field) and computes the initial contact forces.
   Solver(const Params& params, std::vector<Particle> particles);
   ~Solver();
   Solver(Solver&&) noexcept;

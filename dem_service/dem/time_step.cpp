@@ -1,42 +1,24 @@
-// The DEM time step: the default (a fraction of the shortest contact time) and the
-// stability bound the solver refuses to exceed.
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <numbers>
+// The DEM time step: the contact time and stability bound of the chosen law and the
+// default step (a fraction of the shortest contact time). The closed forms are the law's
+// (linear_spring_dashpot.hpp for the default).
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/spring_dashpot.hpp"
+#include "dem/contact.hpp"
 #include "dem/solver.hpp"
 
 namespace cgc::dem {
-namespace {
 
-// Lightest particle mass [kg].
-double lightest_mass(const std::vector<Particle>& particles, const char* who) {
-  if (particles.empty()) throw InputError("particles", std::string(who) + " needs at least one particle");
-  double m = std::numeric_limits<double>::infinity();
-  for (const Particle& p : particles)
-    m = std::min(m, p.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius);
-  return m;
+double contact_time(const Params& params, double m_eff) {
+  return contact_laws()
+      .make(params.contact_law, "dem.contact_law")
+      .contact_time(params.contact, m_eff);
 }
 
-}  // namespace
-
-double stable_time_step(const ContactParams& c, const std::vector<Particle>& particles) {
-  // Gershgorin: the stiffness matrix row of a particle touching Z others holds Z k on the
-  // diagonal and Z entries of size k off it, so omega_max^2 <= 2 Z k / m.
-  // The scheme of solver.cpp (velocity Verlet, dashpot fed the predicted velocity
-  // v_n + dt a_n) on x'' = -omega^2 x - 2 zeta omega x' loses stability through the
-  // eigenvalue -1 of its (x, v, a) map, at omega dt = 2 (sqrt(1 + 4 zeta^2) - 2 zeta)
-  // (1.316 for e = 0.5; checked against the map's spectral radius numerically). With
-  // tau = omega dt: the eigenvector of -1 has v = 0 (from the velocity update) and
-  // x = -tau^2 a / 4 (from the position update), and the acceleration update then gives
-  // tau^2 / 4 + 2 zeta tau - 1 = 0.
-  // The closed form lives in core/spring_dashpot.hpp, shared with the coupler's choice
-  // of the step.
-  return cgc::stable_time_step(c.k_n, c.k_t_ratio, c.restitution, lightest_mass(particles, "stable_time_step"));
+double stable_time_step(const Params& params, const std::vector<Particle>& particles) {
+  return contact_laws()
+      .make(params.contact_law, "dem.contact_law")
+      .stable_time_step(params.contact, particles);
 }
 
 double default_time_step(const Params& params, const std::vector<Particle>& particles,
@@ -47,7 +29,7 @@ double default_time_step(const Params& params, const std::vector<Particle>& part
     throw InputError("dem.time_step_fraction", m.str());
   }
   const double m = lightest_mass(particles, "default_time_step");
-  return fraction * contact_time(params.contact, 0.5 * m);
+  return fraction * contact_time(params, 0.5 * m);
 }
 
 }  // namespace cgc::dem

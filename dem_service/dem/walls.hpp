@@ -1,7 +1,8 @@
 #pragma once
-// The box faces as planar walls (solver.hpp Walls), acting with the contact law of
-// contact.hpp on a pair of effective mass m_eff = m (an infinitely heavy wall), so that
-// the wall restitution equals the pair restitution (DESIGN.md, "Stability facts").
+// The box faces as planar walls (solver.hpp Walls), acting with the solver's contact law
+// (contact.hpp) on a pair of effective mass m_eff = m and radius r_eff = r (an infinitely
+// heavy, flat wall), so that the wall restitution equals the pair restitution (DESIGN.md,
+// "Stability facts").
 #include "core/vec3.hpp"
 #include "dem/contact.hpp"
 #include "dem/solver.hpp"
@@ -51,16 +52,16 @@ inline Vec3 axis_vector(int axis, double sign) {
   return e;
 }
 
-/// Adds the walls' force [N] and torque [N m] on one particle (centre `x`, radius `r`,
-/// mass `m`; velocity and angular velocity `v`, `w` at the end of the step for the
-/// dashpots, `v_move`, `w_move` at mid-step for the spring; contact.hpp). `xi` holds the particle's three wall
-/// springs [m], one per axis, advanced by `dt_hist` [s] (contact.hpp) and zeroed when
-/// the particle leaves the wall. The contact point is mid-overlap, at r - delta/2 from
-/// the centre, as for pairs.
-inline void add_wall_forces(const ContactLaw& law, const WallSet& walls, const Vec3& x,
-                            const Vec3& v, const Vec3& w, const Vec3& v_move,
-                            const Vec3& w_move, double r, double m, Vec3* xi, double dt_hist,
-                            Vec3& force, Vec3& torque) {
+/// Adds the walls' force [N] and torque [N m] on one particle under contact law `law`
+/// (centre `x`, radius `r`, mass `m`; velocity and angular velocity `v`, `w` at the end of
+/// the step for the dashpots, `v_move`, `w_move` at mid-step for the spring; contact.hpp).
+/// `xi` holds the particle's three wall springs [m], one per axis, advanced by `dt_hist` [s]
+/// (contact.hpp) and zeroed when the particle leaves the wall. The contact point is
+/// mid-overlap, at r - delta/2 from the centre, as for pairs.
+template <typename Law>
+inline void add_wall_forces(const Law& law, const WallSet& walls, const Vec3& x, const Vec3& v,
+                            const Vec3& w, const Vec3& v_move, const Vec3& w_move, double r,
+                            double m, Vec3* xi, double dt_hist, Vec3& force, Vec3& torque) {
   for (int a = 0; a < 3; ++a) {
     double delta = 0.0, sign = 0.0;
     if (!walls.touch(a, x, r, delta, sign)) {
@@ -71,8 +72,7 @@ inline void add_wall_forces(const ContactLaw& law, const WallSet& walls, const V
     const double arm = r - 0.5 * delta;
     const Vec3 v_rel = v - arm * cross(w, n);
     const Vec3 v_mid = v_move - arm * cross(w_move, n);
-    const ContactForce f =
-        contact_force(law, n, delta, v_rel, v_mid, damping_of(law, m), xi[a], dt_hist);
+    const ContactForce f = law.force(law.pair(m, r), n, delta, v_rel, v_mid, xi[a], dt_hist);
     force += f.total;
     torque -= arm * cross(n, f.tangential);
   }

@@ -6,6 +6,7 @@ cgc_add_gtest(dem_core_tests
     test_bed.cpp
     test_conservation.cpp
     test_contact.cpp
+    test_contact_law.cpp
     test_determinism.cpp
     test_drag.cpp
     test_friction.cpp

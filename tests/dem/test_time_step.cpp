@@ -46,17 +46,16 @@ TEST(TimeStep, DefaultIsTwentiethOfTheLightestPairsContactTime) {
 
 TEST(TimeStep, StableBoundMatchesItsFormulaAndExceedsTheDefault) {
   const Params p;
-  EXPECT_NEAR(stable_time_step(p.contact, mixed()), documented_bound(p.contact, sphere_mass(1e-3)),
-              1e-15);
+  EXPECT_NEAR(stable_time_step(p, mixed()), documented_bound(p.contact, sphere_mass(1e-3)), 1e-15);
   // 0.118 t_c for e = 0.5: the default t_c / 20 has a margin of 2.4.
-  const double ratio = stable_time_step(p.contact, mixed()) / default_time_step(p, mixed(), 1.0);
+  const double ratio = stable_time_step(p, mixed()) / default_time_step(p, mixed(), 1.0);
   EXPECT_NEAR(ratio, 0.118, 0.001);
 }
 
 TEST(TimeStep, StepAboveTheBoundIsRefusedWithTheNumbers) {
   Params p = test::free_space();
   const std::vector<Particle> ps = mixed();
-  const double bound = stable_time_step(p.contact, ps);
+  const double bound = stable_time_step(p, ps);
   p.dt = 0.99 * bound;
   EXPECT_NO_THROW(Solver(p, ps));
   p.dt = 1.01 * bound;
@@ -99,7 +98,7 @@ TEST(TimeStep, DensePackingStaysBoundedAtTheBound) {
   p.walls.hi = {box, box, box};
   p.contact.restitution = 1.0;
   p.contact.friction = 0.0;
-  p.dt = 0.99 * stable_time_step(p.contact, ps);
+  p.dt = 0.99 * stable_time_step(p, ps);
   Solver s(p, ps);
   const Diagnostics d0 = s.diagnostics();
   const double e0 = d0.kinetic_energy + d0.elastic_energy;
