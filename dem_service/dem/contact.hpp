@@ -42,13 +42,13 @@
 //
 //   static double contact_time(const ContactParams& c, double m_eff);
 //       The duration t_c [s] of a contact of effective mass `m_eff` [kg]: the default step
-//       is a fraction of t_c of the lightest pair (m_eff = m_min / 2).
+//       and choose_time_step() are fractions of t_c of the lightest pair (m_eff = m_min / 2).
 //
 //   static double stable_time_step(const ContactParams& c,
 //                                  const std::vector<Particle>& particles);
 //       The largest step [s] at which the solver's scheme (velocity Verlet, dashpots fed
 //       the predicted velocity; solver.cpp) stays stable for a dense packing of these
-//       particles. The solver refuses a larger dt.
+//       particles. The solver refuses a larger dt; choose_time_step() keeps below it.
 //       InputError on "particles" when there are none (lightest_mass does that).
 //
 // A new law (Hertz-Mindlin, a coarse-grain scaling of another law...) is that header plus

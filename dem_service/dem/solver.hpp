@@ -52,7 +52,7 @@ struct Params {
   std::string contact_law = "linear_spring_dashpot";
   ContactParams contact;  ///< the contact law's parameters, shared by pairs and walls
   Walls walls;            ///< the box (dem.walls)
-  /// DEM time step [s], in (0, stable_time_step] (dem.time_step).
+  /// DEM time step [s], in (0, stable_time_step] (dem.time_step; see choose_time_step).
   double dt = 0.0;
   /// Verlet-list skin [m]: pairs closer than r_i + r_j + skin are listed; the list is
   /// rebuilt when a particle has moved skin / 2. 0 picks 0.1 x the largest diameter
@@ -110,6 +110,24 @@ double stable_time_step(const Params& params, const std::vector<Particle>& parti
 /// (the two lightest particles: m_eff = m_min / 2). The paper-style default is t_c / 20.
 double default_time_step(const Params& params, const std::vector<Particle>& particles,
                          double fraction = 1.0 / 20.0);
+
+/// The DEM step fitted to a coupling interval.
+struct StepChoice {
+  double dt = 0.0;              ///< the step [s]: interval / steps_per_interval
+  Tick steps_per_interval = 1;  ///< whole DEM steps in one coupling interval
+  double contact_time = 0.0;    ///< t_c of the lightest pair under the law [s]
+  double stable_step = 0.0;     ///< the law's stable bound for these particles [s]
+};
+
+/// `time_step` > 0: that step, which must divide `coupling_interval` (InputError on
+/// "coupling.interval" via cgc::whole_steps) and stay below the stable bound (InputError on
+/// "dem.time_step"); 0: `fraction` x t_c, lowered so the interval holds a whole number of
+/// steps (InputError on "dem.time_step_fraction" when fraction x t_c exceeds the bound).
+/// params.dt is ignored. t_c is the contact time of the two lightest particles
+/// (m_eff = m_min / 2), the bound stable_time_step(); the contact parameters and the law's
+/// name are checked first (checked_law, contact.hpp), and `fraction` must be in (0, 1].
+StepChoice choose_time_step(const Params& params, const std::vector<Particle>& particles,
+                            double coupling_interval, double time_step, double fraction);
 
 /// The DEM solver: velocity-Verlet integration of translation and rotation with the
 /// contact law `params.contact_law` (contact.hpp), cell + Verlet-list neighbour search and

@@ -57,6 +57,7 @@ TEST(ContactLaws, AnUnknownNameIsRefusedListingTheValidOnes) {
   p.contact_law = "hertz_mindlim";
   const std::pair<std::string, std::string> refusals[] = {
       refusal([&] { Solver s(p, two_grains()); }),
+      refusal([&] { choose_time_step(p, two_grains(), 1e-3, 0.0, 0.05); }),
       refusal([&] { stable_time_step(p, two_grains()); }),
       refusal([&] { default_time_step(p, two_grains()); })};
   for (const auto& [field, what] : refusals) {

@@ -1,5 +1,5 @@
 // The time step: the default fraction of the shortest contact time, the stability bound
-// and its refusal.
+// and its refusal, and the step fitted to a coupling interval (choose_time_step).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,6 +73,90 @@ TEST(TimeStep, StepAboveTheBoundIsRefusedWithTheNumbers) {
   }
   p.dt = 0.0;
   EXPECT_THROW(Solver(p, ps), InputError);
+}
+
+// The InputError that choose_time_step throws, for the paper's 6 mm grains and a 1 ms
+// coupling interval.
+InputError choose_refusal(double time_step, double fraction) {
+  const Params p;
+  try {
+    choose_time_step(p, {particle({0, 0, 0})}, 1e-3, time_step, fraction);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "choose_time_step accepted time_step " << time_step << ", fraction " << fraction;
+  return InputError("", "");
+}
+
+TEST(ChooseTimeStep, AutomaticStepDividesTheCouplingInterval) {
+  // The paper's 6 mm grains (k_n = 1e4, e = 0.5, rho = 1000): m = 1.131e-4 kg, the pair's
+  // m_eff = 5.655e-5 kg, t_c = 2.419e-4 s, so t_c / 20 = 1.2097e-5 s and a 1 ms interval
+  // holds 82.67 of them: 83 steps of 1e-3 / 83 = 1.2048e-5 s.
+  Params p;
+  p.dt = 1.0;  // ignored
+  const std::vector<Particle> ps = {particle({0, 0, 0}), particle({0.1, 0, 0})};
+  const double t_c =
+      analytic_contact_time(p.contact.k_n, p.contact.restitution, sphere_mass(3e-3) / 2);
+  EXPECT_NEAR(t_c, 2.419e-4, 1e-7);
+  const StepChoice c = choose_time_step(p, ps, 1e-3, 0.0, 0.05);
+  EXPECT_EQ(c.steps_per_interval, 83);
+  EXPECT_EQ(c.dt, 1e-3 / 83.0);
+  EXPECT_NEAR(c.contact_time, t_c, 1e-12 * t_c);
+  EXPECT_EQ(c.stable_step, stable_time_step(p, ps));
+  EXPECT_LE(c.dt, 0.05 * c.contact_time);
+  // The lightest grain sets it: adding a 4 mm grain (t_c = 1.317e-4 s, t_c / 20 =
+  // 6.58e-6 s) makes it 152 steps of 6.579e-6 s.
+  std::vector<Particle> mixed = ps;
+  mixed.push_back(particle({0.2, 0, 0}, {}, 2e-3));
+  const double t_c2 =
+      analytic_contact_time(p.contact.k_n, p.contact.restitution, sphere_mass(2e-3) / 2);
+  EXPECT_EQ(choose_time_step(p, mixed, 1e-3, 0.0, 0.05).steps_per_interval,
+            static_cast<Tick>(std::ceil(1e-3 / (0.05 * t_c2))));
+  EXPECT_EQ(choose_time_step(p, mixed, 1e-3, 0.0, 0.05).steps_per_interval, 152);
+}
+
+TEST(ChooseTimeStep, ExplicitStepIsUsedUnchanged) {
+  const StepChoice c = choose_time_step(Params{}, {particle({0, 0, 0})}, 1e-3, 1e-5, 0.05);
+  EXPECT_EQ(c.dt, 1e-5);
+  EXPECT_EQ(c.steps_per_interval, 100);
+}
+
+TEST(ChooseTimeStep, ExplicitStepAboveTheBoundIsRefusedWithTheNumbers) {
+  const Params p;
+  const std::vector<Particle> ps = {particle({0, 0, 0})};
+  const double t_c = contact_time(p, sphere_mass(3e-3) / 2), bound = stable_time_step(p, ps);
+  const InputError e = choose_refusal(1e-4, 0.05);
+  EXPECT_EQ(e.field(), "dem.time_step");
+  std::ostringstream want;
+  want << "dem.time_step: 0.0001 s exceeds the stable step of a dense packing, " << bound << " s ("
+       << bound / t_c << " of the contact time t_c = " << t_c << " s)";
+  EXPECT_EQ(std::string(e.what()), want.str());
+  // Just below the bound it is accepted (and divides 1 ms only if it is 1 ms / n).
+  EXPECT_NO_THROW(choose_time_step(p, ps, 1e-3, 1e-3 / std::ceil(1e-3 / bound), 0.05));
+}
+
+TEST(ChooseTimeStep, StepThatDoesNotDivideTheIntervalIsRefused) {
+  const InputError e = choose_refusal(1.3e-5, 0.05);
+  EXPECT_EQ(e.field(), "coupling.interval");
+  EXPECT_NE(std::string(e.what()).find("not a whole number of DEM steps"), std::string::npos)
+      << e.what();
+}
+
+TEST(ChooseTimeStep, FractionAboveTheBoundIsRefused) {
+  // The bound is 0.118 t_c for e = 0.5.
+  const Params p;
+  const std::vector<Particle> ps = {particle({0, 0, 0})};
+  const double t_c = contact_time(p, sphere_mass(3e-3) / 2), bound = stable_time_step(p, ps);
+  EXPECT_NO_THROW(choose_time_step(p, ps, 1e-3, 0.0, 0.11));
+  const InputError e = choose_refusal(0.0, 0.2);
+  EXPECT_EQ(e.field(), "dem.time_step_fraction");
+  std::ostringstream want;
+  want << "dem.time_step_fraction: 0.2 x t_c = " << 0.2 * t_c << " s exceeds the stable step "
+       << bound << " s of a dense packing; allowed up to " << bound / t_c;
+  EXPECT_EQ(std::string(e.what()), want.str());
+  EXPECT_NE(want.str().find("allowed up to 0.118"), std::string::npos) << want.str();
+  EXPECT_EQ(choose_refusal(0.0, 0.0).field(), "dem.time_step_fraction");
+  EXPECT_EQ(choose_refusal(-1e-5, 0.05).field(), "dem.time_step");
 }
 
 TEST(TimeStep, DensePackingStaysBoundedAtTheBound) {
