@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/sphere.hpp"
 #include "coupling/coarse_grain.hpp"
 
 namespace cgc::coupling {
@@ -136,7 +136,7 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
       if (update == DragUpdate::kReevaluate)
         beta = coarse_beta(law_, particles.coarse_grain(q), exchange_.particle_porosity[q], norm(u - v), gas_);
       const double r = particles.radii[q];
-      const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double vp = sphere_volume(r);
       const Vec3 fd = beta * (u - v);
       const Vec3 fp = -vp * (gp + hydrostatic);
       forces_.drag[q] = fd;

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/sphere.hpp"
 #include "coupling/sphere_overlap.hpp"
 
 namespace cgc::coupling {
@@ -126,7 +126,7 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
       cell[a][1] = has ? ((idx < count[a]) ? i0 + idx : -1) : i0 + ((count[a] == 2) & (f1 <= -r) ? 1 : 0);
     }
     if (ok) {
-      const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double vp = sphere_volume(r);
       double o[8];
       const int ncut = int{t[0] > -r} + int{t[1] > -r} + int{t[2] > -r};
       if (ncut <= 1) {
@@ -211,7 +211,7 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
   double total = 0.0;
   for (std::size_t c = 0; c < cells; ++c) total += vol[c];
   CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
-  const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double vp = sphere_volume(r);
   const double scale = vp / total;
   const std::size_t sy = static_cast<std::size_t>(grid_.nx), sz = sy * static_cast<std::size_t>(grid_.ny);
   const std::size_t base = grid_.index(first[0], first[1], first[2]);
@@ -248,7 +248,7 @@ const CellFields& Mapper::map(const ParticleSet& particles) {
       const Vec3& p = particles.positions[q];
       const Vec3& v = particles.velocities[q];
       const double r = particles.radii[q];
-      const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double vp = sphere_volume(r);
       volume += vp;
       if (scheme_ == PorosityScheme::kCentre) {
         const std::size_t c = grid_.index(cell_of(p.x, grid_.lo.x, inv_h.x, grid_.nx),

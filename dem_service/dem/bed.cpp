@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
+
+#include "core/sphere.hpp"
 
 namespace cgc::dem {
 
@@ -56,7 +57,7 @@ BedSummary measure_bed(const Solver& solver, const Diagnostics& d) {
   const Walls& box = solver.params().walls;
   const std::vector<double> r = solver.radii();
   s.particles = r.size();
-  for (double ri : r) s.particle_volume += 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+  for (double ri : r) s.particle_volume += sphere_volume(ri);
   s.floor = box.lo.y;
   s.bed_height = d.bed_height - box.lo.y;
   const double area = (box.hi.x - box.lo.x) * (box.hi.z - box.lo.z);

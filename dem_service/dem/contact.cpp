@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <sstream>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/sphere.hpp"
 
 namespace cgc::dem {
 
@@ -39,7 +39,7 @@ double lightest_mass(const std::vector<Particle>& particles, const char* who) {
     throw InputError("particles", std::string(who) + " needs at least one particle");
   double m = std::numeric_limits<double>::infinity();
   for (const Particle& p : particles)
-    m = std::min(m, p.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius);
+    m = std::min(m, sphere_mass(p.density, p.radius));
   return m;
 }
 

@@ -31,10 +31,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/sphere.hpp"
 #include "dem/bed.hpp"
 #include "dem/contact.hpp"
 #include "dem/linear_spring_dashpot.hpp"
@@ -462,7 +462,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
     s.v[i] = p.velocity;
     s.w[i] = params_.rotation ? p.angular_velocity : Vec3{};
     s.r[i] = p.radius;
-    s.m[i] = p.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius;
+    s.m[i] = sphere_mass(p.density, p.radius);
     s.inv_m[i] = 1.0 / s.m[i];
     // I = 2/5 m r^2 (solid sphere); no rotation: infinite inertia.
     s.inv_i[i] = params_.rotation ? 1.0 / (0.4 * s.m[i] * p.radius * p.radius) : 0.0;
