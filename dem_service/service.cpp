@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "dem/bed.hpp"
+#include "dem/contact.hpp"
 #include "plumbing/arrays.hpp"
 
 namespace cgc::dem_service {
@@ -14,22 +15,34 @@ using plumbing::Envelope;
 
 std::string DemService::program() const { return "dem_service 0.1.0"; }
 
+std::vector<std::string> DemService::capabilities() const {
+  std::vector<std::string> out;
+  for (const std::string& name : dem::contact_laws().names()) out.push_back("contact:" + name);
+  return out;
+}
+
 void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!s.has_dem()) throw RunError("Setup for dem_service carries no DemSetup");
   const wire::DemSetup& d = s.dem();
   if (d.threads() > 0) omp_set_num_threads(d.threads());
+  for (const auto& [key, value] : d.options())
+    throw InputError("dem.options." + key, "dem_service takes no such option");
 
   dem::Params p;
   p.gravity = plumbing::from_wire(d.gravity());
-  p.contact.k_n = d.k_n();
-  p.contact.restitution = d.restitution();
-  p.contact.friction = d.friction();
-  p.contact.k_t_ratio = d.k_t_ratio();
+  p.contact_law = d.contact_law();
+  const wire::ContactParams& c = d.contact();
+  p.contact.k_n = c.k_n();
+  p.contact.restitution = c.restitution();
+  p.contact.friction = c.friction();
+  p.contact.k_t_ratio = c.k_t_ratio();
+  p.contact.damping_t_ratio = c.damping_t_ratio();
   p.walls.lo = plumbing::from_wire(d.box_lo());
   p.walls.hi = plumbing::from_wire(d.box_hi());
   if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
   for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
-  p.dt = s.tick_seconds();
+  p.skin = d.skin();
+  p.rotation = !d.frozen_rotation();
   p.threads = d.threads();
 
   const std::size_t n = static_cast<std::size_t>(d.radius_size());
@@ -41,9 +54,20 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   std::vector<dem::Particle> particles(n);
   for (std::size_t i = 0; i < n; ++i) particles[i] = {x[i], v[i], w[i], r[i], rho[i]};
 
+  // This DEM's own step for its law and these particles, fitted to the coupling interval.
+  const dem::StepChoice step =
+      dem::choose_time_step(p, particles, d.coupling_interval(), d.time_step(), d.time_step_fraction());
+  p.dt = step.dt;
   solver_ = std::make_unique<dem::Solver>(p, std::move(particles));
-  log::info(n, " particles, dt = ", p.dt, " s, ", omp_get_max_threads(), " threads");
-  fill_state(answer, true);
+  log::info(n, " particles, law ", p.contact_law, ", dt = ", p.dt, " s (", step.steps_per_interval,
+            " per coupling interval; t_c = ", step.contact_time, " s, stable up to ", step.stable_step, " s), ",
+            omp_get_max_threads(), " threads");
+  fill_state(answer, true, false);
+  wire::DemStep* out = answer.envelope.mutable_state()->mutable_step();
+  out->set_time_step(step.dt);
+  out->set_ticks_per_step(step.steps_per_interval);
+  out->set_contact_time(step.contact_time);
+  out->set_stable_time_step(step.stable_step);
 }
 
 void DemService::accept(const Envelope& data) {
@@ -58,12 +82,12 @@ void DemService::accept(const Envelope& data) {
     solver_->set_linearised_drag({}, {});
 }
 
-void DemService::advance(Tick from, Tick until, plumbing::Reply& answer) {
-  solver_->advance(until - from);
-  fill_state(answer, false);
+void DemService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
+  solver_->advance(request.until_tick() - from);
+  fill_state(answer, false, request.with_angular_velocity());
 }
 
-void DemService::fill_state(plumbing::Reply& answer, bool with_radii) {
+void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity) {
   wire::State* st = answer.envelope.mutable_state();
   position_ = solver_->positions();
   velocity_ = solver_->velocities();
@@ -72,6 +96,10 @@ void DemService::fill_state(plumbing::Reply& answer, bool with_radii) {
   if (with_radii) {
     radius_ = solver_->radii();
     answer.arrays.emplace_back(wire::State::kRadiusFieldNumber, radius_);
+  }
+  if (with_angular_velocity) {
+    angular_velocity_ = solver_->angular_velocities();
+    answer.arrays.emplace_back(wire::State::kAngularVelocityFieldNumber, angular_velocity_);
   }
   const dem::Diagnostics diag = solver_->diagnostics();
   st->set_kinetic_energy(diag.kinetic_energy);

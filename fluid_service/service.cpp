@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <limits>
+
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "plumbing/arrays.hpp"
@@ -24,26 +26,33 @@ void FluidService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   const wire::FluidSetup& f = s.fluid();
   if (f.threads() > 0) omp_set_num_threads(f.threads());
   if (f.nx() < 1 || f.ny() < 1 || f.nz() < 1) throw RunError("FluidSetup has an empty grid");
-  tick_seconds_ = s.tick_seconds();
+  if (!(f.tick_seconds() > 0.0)) throw RunError("FluidSetup.tick_seconds must be > 0");
+  tick_seconds_ = f.tick_seconds();
+  // No model of this service takes free-form options (each has its typed message).
+  for (const auto& [key, value] : f.options())
+    throw InputError("fluid.options." + key, "fluid_service's model '" + f.model() + "' takes no such option");
 
   setup_.grid = Grid{f.nx(), f.ny(), f.nz(), plumbing::from_wire(f.box_lo()), plumbing::from_wire(f.box_hi())};
   setup_.gas = {f.gas_density(), f.gas_viscosity()};
-  setup_.uniform_velocity = plumbing::from_wire(f.uniform_velocity());
   if (f.inflow_time_size() != f.inflow_velocity_size())
     throw RunError("FluidSetup inflow schedule: times and velocities differ in length");
   for (int i = 0; i < f.inflow_time_size(); ++i)
     setup_.inflow.points.emplace_back(f.inflow_time(i), f.inflow_velocity(i));
-  setup_.pressure_tolerance = f.pressure_tolerance();
-  setup_.max_iterations = f.max_iterations();
-  setup_.convection = f.convection();
-  setup_.implicit_exchange = !f.explicit_exchange();
-  setup_.wall_x = f.free_slip_x() ? fluid::Wall::free_slip : fluid::Wall::no_slip;
-  setup_.wall_z = f.free_slip_z() ? fluid::Wall::free_slip : fluid::Wall::no_slip;
-  if (f.preconditioner() == "jacobi") setup_.preconditioner = fluid::Preconditioner::jacobi;
-  else if (f.preconditioner().empty() || f.preconditioner() == "multigrid") setup_.preconditioner = fluid::Preconditioner::multigrid;
-  else throw RunError("FluidSetup.preconditioner '" + f.preconditioner() + "' is not multigrid or jacobi");
+  if (f.has_uniform()) setup_.uniform_velocity = plumbing::from_wire(f.uniform().velocity());
+  if (f.has_mac()) {
+    const wire::MacOptions& m = f.mac();
+    setup_.pressure_tolerance = m.pressure_tolerance();
+    setup_.max_iterations = m.max_iterations();
+    setup_.convection = m.convection();
+    setup_.implicit_exchange = !m.explicit_exchange();
+    auto wall = [](wire::WallCondition w) { return w == wire::WALL_FREE_SLIP ? fluid::Wall::free_slip : fluid::Wall::no_slip; };
+    setup_.wall_x = wall(m.wall_x());
+    setup_.wall_z = wall(m.wall_z());
+    setup_.preconditioner = m.preconditioner() == wire::PRECONDITIONER_JACOBI ? fluid::Preconditioner::jacobi
+                                                                             : fluid::Preconditioner::multigrid;
+  }
 
-  model_ = fluid::make_model(f.model(), setup_, "FluidSetup.model");
+  model_ = fluid::make_model(f.model(), setup_, "fluid.model");
   const std::size_t n = setup_.grid.cells();
   exchange_.porosity.assign(n, 1.0);
   exchange_.solid_velocity.assign(n, Vec3{});
@@ -58,19 +67,14 @@ void FluidService::accept(const Envelope& data) {
     throw RunError("fluid_service takes Exchange, got " + plumbing::body_name(data));
   const std::size_t n = setup_.grid.cells();
   const wire::Exchange& x = data.exchange();
-  exchange_.porosity = plumbing::get_scalars(x.porosity(), n, "Exchange.porosity");
-  exchange_.solid_velocity = plumbing::get_vec3(x.solid_velocity(), n, "Exchange.solid_velocity");
-  exchange_.beta = plumbing::get_scalars(x.beta(), n, "Exchange.beta");
-  for (std::size_t c = 0; c < n; ++c) {
-    if (!(exchange_.porosity[c] > 0.0 && exchange_.porosity[c] <= 1.0))
-      throw RunError("Exchange.porosity[" + std::to_string(c) + "] = " +
-                     std::to_string(exchange_.porosity[c]) + " is outside (0, 1]");
-    if (exchange_.beta[c] < 0.0)
-      throw RunError("Exchange.beta[" + std::to_string(c) + "] is negative");
-  }
+  // Each array checked in the pass that copies it: finite, and in its physical range.
+  plumbing::read_scalars(x.porosity(), n, "Exchange.porosity", exchange_.porosity, {0.0, 1.0, true});
+  plumbing::read_vec3(x.solid_velocity(), n, "Exchange.solid_velocity", exchange_.solid_velocity);
+  plumbing::read_scalars(x.beta(), n, "Exchange.beta", exchange_.beta, {0.0, std::numeric_limits<double>::infinity()});
 }
 
-void FluidService::advance(Tick from, Tick until, plumbing::Reply& answer) {
+void FluidService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
+  const Tick until = request.until_tick();
   const double t = static_cast<double>(from) * tick_seconds_;
   const double dt = static_cast<double>(until - from) * tick_seconds_;
   last_ = model_->advance(t, dt, exchange_);

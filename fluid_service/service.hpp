@@ -14,7 +14,7 @@ class FluidService final : public plumbing::ServiceHandler {
   std::vector<std::string> capabilities() const override;
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
-  void advance(Tick from, Tick until, plumbing::Reply& answer) override;
+  void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
 
  private:
   void fill_fields(plumbing::Reply& answer) const;

@@ -21,7 +21,7 @@ endfunction()
 
 # CGC_SKIP_TEST_DIRS (a list) leaves suites out of a developer build; CI builds them all.
 set(CGC_SKIP_TEST_DIRS "" CACHE STRING "test folders not to build (developer use)")
-foreach(dir core plumbing dem fluid coupling process)
+foreach(dir core plumbing dem fluid coupling coupler process)
   if(NOT dir IN_LIST CGC_SKIP_TEST_DIRS)
     add_subdirectory(${dir})
   endif()

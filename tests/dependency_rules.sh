@@ -18,5 +18,12 @@ check coupler/coupling "$wire" "coupler_core is a physics library"
 check dem_service '#include *"(fluid|coupling)/' "dem_service includes another solver folder"
 check fluid_service '#include *"(dem|coupling)/' "fluid_service includes another solver folder"
 check coupler '#include *"(dem|fluid)/' "coupler includes a solver folder"
+# Inside the coupler, only the links (app/links.cpp, app/link_messages.*) see wire types.
+hits=$(grep -RlnE '#include *[<"](google/protobuf|cgcosim\.pb\.h|plumbing/(transport|arrays|service_loop)\.hpp)' \
+         "$root/coupler" --include='*.hpp' --include='*.cpp' | grep -vE '/app/(links\.cpp|link_messages\.(hpp|cpp))$')
+if [ -n "$hits" ]; then echo "rule broken (only the coupler's links see Protobuf):"; echo "$hits"; fail=1; fi
+# The coupler's parts depend downwards only: nothing includes the orchestrator but main.
+hits=$(grep -RlnE '#include *"app/orchestrator\.hpp"' "$root/coupler" | grep -vE '/coupler/(main|app/orchestrator)\.cpp$')
+if [ -n "$hits" ]; then echo "rule broken (only main.cpp includes the orchestrator):"; echo "$hits"; fail=1; fi
 [ $fail -eq 0 ] && echo "dependency rules hold"
 exit $fail

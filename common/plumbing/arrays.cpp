@@ -47,15 +47,47 @@ void put(const std::vector<double>& v, Doubles* out) {
   if (!v.empty()) std::memcpy(out->mutable_data(), v.data(), v.size() * sizeof(double));
 }
 
+void read_vec3(const Doubles& in, std::size_t count, const std::string& what, std::vector<Vec3>& out) {
+  out.resize(count);
+  checked_copy(in, 3 * count, what, reinterpret_cast<double*>(out.data()));
+}
+
+void read_scalars(const Doubles& in, std::size_t count, const std::string& what, std::vector<double>& out) {
+  out.resize(count);
+  checked_copy(in, count, what, out.data());
+}
+
+void read_scalars(const Doubles& in, std::size_t count, const std::string& what, std::vector<double>& out,
+                  const ScalarRange& range) {
+  if (static_cast<std::size_t>(in.size()) != count)
+    throw RunError(what + " has " + std::to_string(in.size()) + " values, expected " + std::to_string(count));
+  out.resize(count);
+  // One branch-free pass: a NaN fails both comparisons, an infinity the finite test.
+  const double* x = in.data();
+  bool bad = false;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = x[i];
+    bad |= !(range.min_open ? v > range.min : v >= range.min) | !(v <= range.max) | !std::isfinite(v);
+    out[i] = v;
+  }
+  if (!bad) return;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = x[i];
+    if (!(range.min_open ? v > range.min : v >= range.min) || !(v <= range.max) || !std::isfinite(v))
+      throw RunError(what + "[" + std::to_string(i) + "] = " + std::to_string(v) + " is outside " +
+                     (range.min_open ? "(" : "[") + std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
+  }
+}
+
 std::vector<Vec3> get_vec3(const Doubles& in, std::size_t count, const std::string& what) {
-  std::vector<Vec3> v(count);
-  checked_copy(in, 3 * count, what, reinterpret_cast<double*>(v.data()));
+  std::vector<Vec3> v;
+  read_vec3(in, count, what, v);
   return v;
 }
 
 std::vector<double> get_scalars(const Doubles& in, std::size_t count, const std::string& what) {
-  std::vector<double> v(count);
-  checked_copy(in, count, what, v.data());
+  std::vector<double> v;
+  read_scalars(in, count, what, v);
   return v;
 }
 

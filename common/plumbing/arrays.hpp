@@ -28,6 +28,22 @@ void put(const std::vector<Vec3>& v, Doubles* out);
 /// Writes `v` into `out` (replacing its contents).
 void put(const std::vector<double>& v, Doubles* out);
 
+/// The allowed range of received scalars: [min, max], or (min, max] when `min_open`.
+struct ScalarRange {
+  double min = 0.0, max = 0.0;
+  bool min_open = false;
+};
+
+/// Reads `count` vectors into `out` (its storage reused); throws RunError naming `what` on a
+/// wrong size or a non-finite value.
+void read_vec3(const Doubles& in, std::size_t count, const std::string& what, std::vector<Vec3>& out);
+/// Reads `count` scalars into `out` (its storage reused), as read_vec3.
+void read_scalars(const Doubles& in, std::size_t count, const std::string& what, std::vector<double>& out);
+/// Reads `count` finite scalars within `range` into `out` in one pass; throws RunError
+/// naming `what`, the index and the value of the first one outside it.
+void read_scalars(const Doubles& in, std::size_t count, const std::string& what, std::vector<double>& out,
+                  const ScalarRange& range);
+
 /// Reads `count` vectors; throws RunError naming `what` on a wrong size or a non-finite value.
 std::vector<Vec3> get_vec3(const Doubles& in, std::size_t count, const std::string& what);
 /// Reads `count` scalars; throws RunError naming `what` on a wrong size or a non-finite value.

@@ -189,6 +189,15 @@ Dataset read_dataset(const std::string& path, const std::string& name, const std
   return out;
 }
 
+bool has_dataset(const std::string& path, const std::string& name) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) return false;
+  const bool found = H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0;
+  H5Fclose(file);
+  return found;
+}
+
 std::string read_attribute(const std::string& path, const std::string& name) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

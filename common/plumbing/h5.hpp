@@ -77,6 +77,10 @@ struct Dataset {
 /// (the scene key that pointed at the file) when the file or dataset is missing.
 Dataset read_dataset(const std::string& path, const std::string& name, const std::string& field);
 
+/// True when the HDF5 file at `path` opens and holds `name` (a dataset or group whose
+/// parent groups exist).
+bool has_dataset(const std::string& path, const std::string& name);
+
 /// Reads a string attribute of the root group ("" when absent).
 std::string read_attribute(const std::string& path, const std::string& name);
 

@@ -198,6 +198,22 @@ std::string SceneReader::text(const TextSpec& s) {
   return v;
 }
 
+std::map<std::string, std::string> SceneReader::text_map(const TextMapSpec& s) {
+  declare(s.key, "mapping", "{}", "key: value", "", s.doc);
+  std::map<std::string, std::string> out;
+  const YAML::Node n = find(s.key);
+  const std::string p = path(s.key);
+  if (absent(n)) return out;
+  if (!n.IsMap()) throw InputError(p, "expected a mapping of key: value, got " + shown(n));
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>(), at = p + "." + key;
+    if (!kv.second.IsScalar()) throw InputError(at, "expected a single value, got " + shown(kv.second));
+    used_->insert(at);
+    out[key] = kv.second.Scalar();
+  }
+  return out;
+}
+
 bool SceneReader::boolean(const BoolSpec& s) {
   declare(s.key, "boolean", s.def ? (*s.def ? "true" : "false") : "required", "true, false", "",
           s.doc);

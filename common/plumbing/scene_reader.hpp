@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -73,6 +74,13 @@ struct NumbersSpec {
   const char* doc = "";
 };
 
+/// A free-form mapping of scalar values, kept as text (options of a model that the scene
+/// reader does not know; its service validates them).
+struct TextMapSpec {
+  const char* key;
+  const char* doc = "";
+};
+
 /// One declared key, for the generated reference.
 struct Declaration {
   std::string path, type, default_text, range, unit, doc;
@@ -90,6 +98,9 @@ class SceneReader {
   bool boolean(const BoolSpec& s);
   Vec3 vec3(const Vec3Spec& s);
   std::vector<double> numbers(const NumbersSpec& s);
+  /// Every entry of the mapping at `key` as text (empty when absent); a nested section or
+  /// list as a value is refused.
+  std::map<std::string, std::string> text_map(const TextMapSpec& s);
 
   /// True when only collecting declarations: skip checks between values.
   bool describing() const { return describe_; }

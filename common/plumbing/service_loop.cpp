@@ -65,10 +65,11 @@ wire::Timing* timing_of(Envelope& e) {
   return nullptr;
 }
 
-void send_error(ServiceSocket& socket, wire::Role role, const std::string& message) {
+void send_error(ServiceSocket& socket, wire::Role role, const std::string& message, const std::string& field = "") {
   Envelope e;
   e.mutable_error()->set_role(role);
   e.mutable_error()->set_message(message);
+  e.mutable_error()->set_field(field);
   socket.send(e);
 }
 
@@ -164,7 +165,7 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
                            std::to_string(until) + ", but this service is at tick " +
                            std::to_string(tick));
           Reply reply;
-          timed([&] { handler.advance(tick, until, reply); });
+          timed([&] { handler.advance(tick, e.advance(), reply); });
           tick = until;
           answer(reply, tick);
           break;
@@ -185,14 +186,17 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
       }
     }
   } catch (const std::exception& ex) {
+    // Bad input (a scene setting this service refuses) names its scene key, so that the
+    // coupler reports it as such (exit 2).
+    const auto* bad = dynamic_cast<const InputError*>(&ex);
     log::error(ex.what());
     if (socket) {
       try {
-        send_error(*socket, handler.role(), ex.what());
+        send_error(*socket, handler.role(), ex.what(), bad ? bad->field() : "");
       } catch (...) {
       }
     }
-    return kExitRunFailed;
+    return bad ? kExitBadInput : kExitRunFailed;
   }
 }
 

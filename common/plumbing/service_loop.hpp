@@ -32,8 +32,8 @@ class ServiceHandler {
   /// Takes a data message held over the next Advance (Forces for DEM, Exchange for
   /// fluid). Throws RunError on a message it does not accept.
   virtual void accept(const Envelope& data) = 0;
-  /// Advances from tick `from` to `until` and fills the answer.
-  virtual void advance(Tick from, Tick until, Reply& answer) = 0;
+  /// Advances from tick `from` to `request.until_tick()` and fills the answer.
+  virtual void advance(Tick from, const cgcosim::wire::Advance& request, Reply& answer) = 0;
 };
 
 /// Parses the service command line (`--connect ENDPOINT [--log-level L]

@@ -15,6 +15,7 @@
 
 #include "cgcosim.pb.h"
 #include "core/vec3.hpp"
+#include "plumbing/heap.hpp"
 
 namespace zmq {
 class context_t;
@@ -32,9 +33,9 @@ using Millis = std::chrono::milliseconds;
 /// envelope leaves the field empty; the bytes on the wire parse to the same message. The
 /// memory must stay valid until send() returns.
 struct ArrayField {
-  ArrayField(int field_number, const std::vector<double>& values)
+  ArrayField(int field_number, std::span<const double> values)
       : field(field_number), data(values.data()), count(values.size()) {}
-  ArrayField(int field_number, const std::vector<Vec3>& values)
+  ArrayField(int field_number, std::span<const Vec3> values)
       : field(field_number), data(values.data()), count(3 * values.size()) {}
   int field;         ///< field number in the body message (e.g. State::kPositionFieldNumber)
   const void* data;  ///< `count` doubles
@@ -53,11 +54,6 @@ struct Incoming {
   std::string detail;    ///< why, for kPeerLost and kInvalid
 };
 
-/// Keeps large freed blocks in the heap instead of returning them to the system. glibc
-/// hands blocks above 128 KiB back with munmap, so every message's fresh buffers page
-/// fault again: packing and parsing a 10k-particle State ran 60x slower that way
-/// (bench_messaging state_codec). Call once at the start of every process.
-void keep_large_blocks_in_heap();
 
 /// The process-wide ZeroMQ context (inproc:// endpoints need a shared one).
 zmq::context_t& context();

@@ -1,15 +1,12 @@
-#include "scene.hpp"
+#include "app/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <numbers>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "core/lattice.hpp"
-#include "core/spring_dashpot.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
@@ -66,24 +63,29 @@ void read_fill(SceneReader& r, Scene& s) {
   if (spec.spacing < d + 2.0 * spec.jitter)
     throw InputError("particles.fill.spacing", "must be at least diameter + 2 jitter so particles start apart");
   for (const Vec3& x : lattice_positions(spec, "particles.fill"))
-    s.particles.push_back({d, df, rho, x, v});
+    s.particles.push_back({d, df, rho, x, v, Vec3{}});
 }
 
-/// Reads a saved bed (bed.h5, written at the end of every run).
+/// Reads a saved bed (bed.h5, written at the end of every run). Beds written before
+/// angular velocities were saved start with their particles at rest in rotation.
 std::vector<ParticleSpec> read_bed(const std::string& path) {
   const auto x = plumbing::read_dataset(path, "/particles/position", "particles.file");
   const auto v = plumbing::read_dataset(path, "/particles/velocity", "particles.file");
+  const bool spins = plumbing::has_dataset(path, "/particles/angular_velocity");
+  const auto w = spins ? plumbing::read_dataset(path, "/particles/angular_velocity", "particles.file") : plumbing::Dataset{};
   const auto r = plumbing::read_dataset(path, "/particles/radius", "particles.file");
   const auto df = plumbing::read_dataset(path, "/particles/fine_diameter", "particles.file");
   const auto rho = plumbing::read_dataset(path, "/particles/density", "particles.file");
   const std::size_t n = r.values.size();
-  if (x.values.size() != 3 * n || v.values.size() != 3 * n || df.values.size() != n || rho.values.size() != n)
+  if (x.values.size() != 3 * n || v.values.size() != 3 * n || df.values.size() != n || rho.values.size() != n ||
+      (spins && w.values.size() != 3 * n))
     throw InputError("particles.file", "'" + path + "': particle arrays of different lengths");
+  auto vec = [](const plumbing::Dataset& d, std::size_t i) {
+    return d.values.empty() ? Vec3{} : Vec3{d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2]};
+  };
   std::vector<ParticleSpec> out(n);
   for (std::size_t i = 0; i < n; ++i)
-    out[i] = {2.0 * r.values[i], df.values[i], rho.values[i],
-              {x.values[3 * i], x.values[3 * i + 1], x.values[3 * i + 2]},
-              {v.values[3 * i], v.values[3 * i + 1], v.values[3 * i + 2]}};
+    out[i] = {2.0 * r.values[i], df.values[i], rho.values[i], vec(x, i), vec(v, i), vec(w, i)};
   return out;
 }
 
@@ -119,26 +121,44 @@ Scene read(SceneReader& r) {
   s.fluid.convection = r.boolean({"fluid.convection", true, "momentum convection of the gas (model mac)"});
   s.fluid.implicit_exchange = r.boolean({"fluid.implicit_exchange", true,
                                          "implicit momentum exchange; false only to compare (unstable at the paper's step)"});
-  s.fluid.wall_x = r.text({"fluid.wall_x", "no_slip", {"no_slip", "free_slip"}, "gas condition on the walls at x = lo, hi"});
-  s.fluid.wall_z = r.text({"fluid.wall_z", "no_slip", {"no_slip", "free_slip"}, "gas condition on the walls at z = lo, hi"});
+  auto wall = [&](const char* key, const char* doc) {
+    return r.text({key, "no_slip", {"no_slip", "free_slip"}, doc}) == "free_slip" ? WallCondition::kFreeSlip
+                                                                                  : WallCondition::kNoSlip;
+  };
+  s.fluid.wall_x = wall("fluid.wall_x", "gas condition on the walls at x = lo, hi (model mac)");
+  s.fluid.wall_z = wall("fluid.wall_z", "gas condition on the walls at z = lo, hi (model mac)");
   s.fluid.preconditioner = r.text({"fluid.preconditioner", "multigrid", {"multigrid", "jacobi"},
-                                   "preconditioner of the CG pressure solve"});
+                                   "preconditioner of the CG pressure solve (model mac)"}) == "jacobi"
+                               ? Preconditioner::kJacobi
+                               : Preconditioner::kMultigrid;
+  s.fluid.options = r.text_map({"fluid.options", "options of a fluid model with no scene keys of its own, "
+                                                 "passed to the fluid service as text (docs/PROTOCOL.md)"});
   s.fluid.threads = static_cast<int>(r.integer({"fluid.threads", 0, 0, 1024, "OpenMP threads of the fluid service (0: its default)"}));
 
   s.dem.gravity = r.vec3({"dem.gravity", Vec3{0.0, -9.81, 0.0}, -1e3, 1e3, "m/s^2", "gravitational acceleration"});
+  s.dem.contact_law = r.text({"dem.contact_law", "linear_spring_dashpot", {},
+                              "contact law, one the DEM service offers (checked at the handshake)"});
   s.dem.k_n = r.number({"dem.stiffness", 1e4, 0.0, 1e12, true, "N/m", "normal spring stiffness k_n"});
   s.dem.restitution = r.number({"dem.restitution", 0.5, 0.0, 1.0, true, "", "normal coefficient of restitution e"});
   s.dem.friction = r.number({"dem.friction", 0.1, 0.0, 10.0, false, "", "Coulomb friction coefficient mu"});
   s.dem.k_t_ratio = r.number({"dem.tangential_stiffness_ratio", 2.0 / 7.0, 0.0, 1.0, true, "",
                               "tangential stiffness k_t / k_n"});
+  s.dem.damping_t_ratio = r.number({"dem.tangential_damping_ratio", 2.0 / 7.0, 0.0, 10.0, false, "",
+                                    "tangential damping C_t / C_n (2/7: the normal damping ratio for k_t = 2/7 k_n)"});
+  s.dem.skin = r.number({"dem.skin", 0.0, 0.0, 1.0, false, "m",
+                         "neighbour-list skin; 0: the DEM's default (0.1 x the largest diameter)"});
+  s.dem.rotation = r.boolean({"dem.rotation", true, "particles spin; false freezes every spin (blocks that slide)"});
   s.dem.time_step = r.number({"dem.time_step", 0.0, 0.0, 1.0, false, "s",
-                              "DEM step; 0: time_step_fraction x contact time, fitted to the coupling interval"});
+                              "DEM step; 0: time_step_fraction x contact time, fitted to the coupling interval "
+                              "(the DEM service checks it against its stable bound)"});
   s.dem.time_step_fraction = r.number({"dem.time_step_fraction", 0.05, 0.0, 0.2, true, "",
                                        "automatic DEM step as a fraction of the contact time t_c"});
   const char* faces[6] = {"dem.walls.x_min", "dem.walls.x_max", "dem.walls.y_min",
                           "dem.walls.y_max", "dem.walls.z_min", "dem.walls.z_max"};
   for (int f = 0; f < 6; ++f) s.dem.walls[f] = r.boolean({faces[f], true, "a planar wall on this box face"});
   s.dem.threads = static_cast<int>(r.integer({"dem.threads", 0, 0, 1024, "OpenMP threads of the DEM service (0: its default)"}));
+  s.dem.options = r.text_map({"dem.options", "options of a DEM engine with no scene keys of its own, "
+                                             "passed to the DEM service as text (docs/PROTOCOL.md)"});
 
   r.records("particles.list", 0, "particles placed one by one", [&](SceneReader& p, std::size_t i) {
     ParticleSpec ps;
@@ -269,38 +289,6 @@ std::vector<plumbing::Declaration> scene_declarations() {
   SceneReader r(YAML::Node(), true);
   read(r);
   return r.declarations();
-}
-
-TimeBase time_base(const Scene& s) {
-  double m_min = std::numeric_limits<double>::infinity();
-  for (const auto& p : s.particles)
-    m_min = std::min(m_min, p.density * std::numbers::pi / 6.0 * p.diameter * p.diameter * p.diameter);
-  // The stiffest, lightest contact: two of the lightest particles (m_eff = m/2).
-  const double t_c = contact_time(s.dem.k_n, s.dem.restitution, 0.5 * m_min);
-  TimeBase tb;
-  std::ostringstream msg;
-  msg.precision(6);
-  // The bound dem_service refuses to exceed (core/spring_dashpot.hpp).
-  const double bound = stable_time_step(s.dem.k_n, s.dem.k_t_ratio, s.dem.restitution, m_min);
-  if (s.dem.time_step == 0.0) {
-    const double dt0 = s.dem.time_step_fraction * t_c;
-    if (dt0 > bound) {
-      msg << s.dem.time_step_fraction << " x t_c = " << dt0 << " s exceeds the stable step " << bound
-          << " s of a dense packing; allowed up to " << bound / t_c;
-      throw InputError("dem.time_step_fraction", msg.str());
-    }
-    tb.ticks_per_coupling = static_cast<Tick>(std::ceil(s.coupling.interval / dt0 * (1.0 - 1e-12)));
-    tb.dt = s.coupling.interval / static_cast<double>(tb.ticks_per_coupling);
-  } else {
-    if (s.dem.time_step > bound) {
-      msg << s.dem.time_step << " s exceeds the stable step of a dense packing, " << bound
-          << " s (" << bound / t_c << " of the contact time t_c = " << t_c << " s)";
-      throw InputError("dem.time_step", msg.str());
-    }
-    tb.dt = s.dem.time_step;
-    tb.ticks_per_coupling = whole_steps(s.coupling.interval, tb.dt, "coupling.interval");
-  }
-  return tb;
 }
 
 }  // namespace cgc::coupler

@@ -4,6 +4,7 @@
 // default, unit, range and doc; docs/SCENES.md is generated from those declarations
 // (`coupler --describe`).
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,16 @@ struct ParticleSpec {
   double fine_diameter = 0.0;  ///< represented diameter d_f [m] (= diameter when resolved)
   double density = 0.0;        ///< [kg/m^3]
   Vec3 position, velocity;     ///< [m], [m/s]
+  Vec3 angular_velocity;       ///< [rad/s] (a saved bed's spins; 0 for new particles)
 };
+
+/// Gas condition on a pair of side walls.
+enum class WallCondition { kNoSlip, kFreeSlip };
+/// Preconditioner of the `mac` model's pressure solve.
+enum class Preconditioner { kMultigrid, kJacobi };
+/// Options of a model that cgcosim does not know, passed to its service as text
+/// (`fluid.options`, `dem.options`; docs/PROTOCOL.md).
+using ModelOptions = std::map<std::string, std::string>;
 
 struct Scene {
   std::string text;            ///< the scene after overrides, as YAML
@@ -46,17 +56,23 @@ struct Scene {
     int threads = 0;
     bool convection = true;
     bool implicit_exchange = true;
-    std::string wall_x = "no_slip", wall_z = "no_slip";
-    std::string preconditioner = "multigrid";
+    WallCondition wall_x = WallCondition::kNoSlip, wall_z = WallCondition::kNoSlip;
+    Preconditioner preconditioner = Preconditioner::kMultigrid;
+    ModelOptions options;            ///< for a model outside this scene's keys
   } fluid;
 
   struct Dem {
     Vec3 gravity{0.0, -9.81, 0.0};
+    std::string contact_law = "linear_spring_dashpot";  ///< a law the DEM service offers
     double k_n = 1e4, restitution = 0.5, friction = 0.1, k_t_ratio = 2.0 / 7.0;
-    double time_step = 0.0;          ///< 0: automatic (fraction of the contact time)
+    double damping_t_ratio = 2.0 / 7.0;  ///< C_t / C_n
+    double skin = 0.0;               ///< neighbour-list skin [m]; 0: the DEM decides
+    bool rotation = true;            ///< false: no particle spins
+    double time_step = 0.0;          ///< 0: the DEM picks time_step_fraction x its contact time
     double time_step_fraction = 0.05;
     std::array<bool, 6> walls{true, true, true, true, true, true};
     int threads = 0;
+    ModelOptions options;            ///< for a DEM engine's own options
   } dem;
 
   /// The initial particles: the explicit list, then the lattice fill, or a saved bed.
@@ -104,10 +120,5 @@ Scene read_scene(const YAML::Node& doc);
 /// Every scene key with its type, default, range, unit and meaning.
 std::vector<plumbing::Declaration> scene_declarations();
 
-/// The DEM step and coupling interval of a scene: automatic dt = fraction x t_c of the
-/// lightest pair, lowered so that the coupling interval holds a whole number of steps; an
-/// explicit dt must divide the interval and stay below the stable bound. Prints nothing;
-/// throws InputError with the numbers.
-TimeBase time_base(const Scene& scene);
 
 }  // namespace cgc::coupler

@@ -20,7 +20,7 @@ import sys
 import zmq
 
 PROGRAM = "plug_flow_service.py 0.1.0"
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
 
 
 class PlugFlow:
@@ -124,11 +124,20 @@ class Link:
         self.received = e.sequence
         return e
 
-    def error(self, message):
+    def error(self, message, field=""):
         e = self.wire.Envelope()
         e.error.role = self.wire.ROLE_FLUID
         e.error.message = message
+        e.error.field = field
         self.send(e)
+
+
+class BadInput(Exception):
+    """A scene setting this service refuses; `field` is its scene key (Error.field)."""
+
+    def __init__(self, field, message):
+        super().__init__(message)
+        self.field = field
 
 
 def serve(endpoint, wire, timeout_s):
@@ -158,7 +167,9 @@ def serve(endpoint, wire, timeout_s):
                 f = e.setup.fluid
                 if f.model != "plug_flow":
                     raise RuntimeError(f"FluidSetup.model '{f.model}' is not offered (only plug_flow)")
-                model, tick_seconds = PlugFlow(f), e.setup.tick_seconds
+                for key in f.options:  # plug_flow has no options of its own
+                    raise BadInput(f"fluid.options.{key}", f"plug_flow takes no option '{key}'")
+                model, tick_seconds = PlugFlow(f), f.tick_seconds
                 if e.setup.receive_timeout_seconds > 0:
                     timeout_s = e.setup.receive_timeout_seconds
                 answer(0)
@@ -184,6 +195,10 @@ def serve(endpoint, wire, timeout_s):
                 return 1
             else:
                 raise RuntimeError(f"unexpected {body} from the coupler")
+    except BadInput as ex:  # a scene setting refused: named, so the run ends as bad input
+        print(f"[fluid.py] error: {ex.field}: {ex}", file=sys.stderr)
+        link.error(str(ex), ex.field)
+        return 2
     except Exception as ex:  # report, then stop: the coupler ends the run cleanly
         print(f"[fluid.py] error: {ex}", file=sys.stderr)
         link.error(str(ex))

@@ -1,12 +1,11 @@
-// cgc_core: integer ticks, the model registry, the closed forms of the spring-dashpot.
+// cgc_core: integer ticks, the model registry, the sphere formulas.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "core/error.hpp"
 #include "core/registry.hpp"
-#include "core/spring_dashpot.hpp"
+#include "core/sphere.hpp"
 #include "core/ticks.hpp"
 
 namespace cgc {
@@ -49,18 +48,9 @@ TEST(Registry, UnknownNameListsTheValidOnes) {
   }
 }
 
-TEST(SpringDashpot, ContactTimeOfUndampedSpringIsHalfAPeriod) {
-  // e = 1: no damping, t_c = pi sqrt(m/k).
-  EXPECT_NEAR(contact_time(1e4, 1.0, 2e-6), std::numbers::pi * std::sqrt(2e-6 / 1e4), 1e-18);
-  EXPECT_DOUBLE_EQ(damping_ratio(1.0), 0.0);
-}
-
-TEST(SpringDashpot, DampingRatioGivesTheRestitution) {
-  // The damped oscillator's rebound: e = exp(-zeta pi / sqrt(1 - zeta^2)).
-  for (double e : {0.1, 0.5, 0.9}) {
-    const double z = damping_ratio(e);
-    EXPECT_NEAR(std::exp(-z * std::numbers::pi / std::sqrt(1.0 - z * z)), e, 1e-14);
-  }
+TEST(Sphere, VolumeAndMassOfAUnitSphere) {
+  EXPECT_NEAR(sphere_volume(1.0), 4.18879020478639, 1e-14);  // 4 pi / 3
+  EXPECT_NEAR(sphere_mass(1000.0, 0.003), 1000.0 * 4.18879020478639 * 2.7e-8, 1e-15);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// run.h5 and summary.json: what is written reads back, series grow across flushes, and a
+// run.h5: what is written reads back, series grow across flushes, and a
 // file is readable after every frame (no close needed, as after a killed run).
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 
 #include "core/error.hpp"
 #include "plumbing/h5.hpp"
-#include "plumbing/json.hpp"
 
 namespace cgc::plumbing {
 namespace {
@@ -50,25 +49,6 @@ TEST(RunFile, SeriesAndFramesReadBackWhileTheFileIsOpen) {
   EXPECT_DOUBLE_EQ(por.values[4], 0.8);
   EXPECT_EQ(read_attribute(path, "scene"), "name: test\n");
   EXPECT_THROW(read_dataset(path, "/frames/9/particles/position", "bed.file"), InputError);
-  std::remove(path.c_str());
-}
-
-TEST(Json, WritesNestedObjectsAndNullForNonFinite) {
-  Json j;
-  j.set("wall_seconds", 1.5).set("particles", std::size_t{2}).set("status", "ok \"quoted\"");
-  j.object("share").set("dem", 0.25).set("bad", std::nan(""));
-  j.set("v", std::vector<double>{1, -2});
-  const std::string s = j.dump();
-  EXPECT_NE(s.find("\"wall_seconds\": 1.5"), std::string::npos) << s;
-  EXPECT_NE(s.find("\"status\": \"ok \\\"quoted\\\"\""), std::string::npos) << s;
-  EXPECT_NE(s.find("\"bad\": null"), std::string::npos) << s;
-  EXPECT_NE(s.find("\"v\": [1, -2]"), std::string::npos) << s;
-  const std::string path = temp_path("summary.json");
-  j.write(path);
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), s + "\n");
   std::remove(path.c_str());
 }
 

@@ -85,18 +85,20 @@ TEST(Handshake, AnotherProtocolVersionIsRefusedWithAnError) {
   raw.set(zmq::sockopt::rcvtimeo, 15000);
   raw.connect(endpoint);  // ZeroMQ retries until the coupler has bound
   plumbing::Envelope hello;
-  hello.set_protocol_version(2);
+  const std::uint32_t other = plumbing::kProtocolVersion + 1;  // a version this build does not speak
+  hello.set_protocol_version(other);
   hello.set_sequence(1);
   hello.mutable_hello()->set_role(cgcosim::wire::ROLE_DEM);
   raw.send(zmq::buffer(hello.SerializeAsString()));
   zmq::message_t reply;
   const bool got = raw.recv(reply).has_value();
   t.join();
-  ASSERT_TRUE(got) << "no answer to a version-2 Hello";
+  ASSERT_TRUE(got) << "no answer to a Hello of another version";
   plumbing::Envelope e;
   ASSERT_TRUE(e.ParseFromArray(reply.data(), static_cast<int>(reply.size())));
   ASSERT_TRUE(e.has_error());
-  EXPECT_NE(e.error().message().find("protocol version 2"), std::string::npos) << e.error().message();
+  EXPECT_NE(e.error().message().find("protocol version " + std::to_string(other)), std::string::npos)
+      << e.error().message();
   EXPECT_EQ(coupler.status, 1) << coupler.output;
   EXPECT_NE(coupler.output.find("refused dem"), std::string::npos) << coupler.output;
 }

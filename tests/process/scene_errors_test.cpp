@@ -1,5 +1,6 @@
 // Bad scenes: the coupler executable exits 2 with a message that names the field and
-// what is allowed, before any service starts.
+// what is allowed, before any service starts, or, for what only a service can judge, at
+// the handshake.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -32,7 +33,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"out_of_range", "dem.restitution=1.5", "dem.restitution: 1.5 is out of range; allowed (0, 1]"},
         BadScene{"unknown_key", "gas.viscocity=1e-5", "gas.viscocity: unknown key; did you mean 'gas.viscosity'?"},
         BadScene{"list_entry", "particles.list.1.diameter=-0.006", "particles.list[1].diameter: -0.006 is out of range; allowed (0, 10] m"},
-        BadScene{"time_step", "dem.time_step=1e-4", "dem.time_step: 0.0001 s exceeds the stable step of a dense packing"},
         BadScene{"drag_law", "coupling.drag_law=stokes", "coupling.drag_law: 'stokes' is not one of"}),
     [](const testing::TestParamInfo<BadScene>& i) { return std::string(i.param.what); });
 
@@ -51,6 +51,37 @@ TEST(SceneErrorsFile, ScriptsRunRefusesBadInputWithoutStartingServices) {
   EXPECT_NE(f.output.find("gas.density: 0 is out of range"), std::string::npos) << f.output;
   EXPECT_EQ(read_file(dir + "/out/dem.log"), "");  // nothing was started
 }
+
+// Settings that only a service can judge: the DEM's stable step for its law and these
+// particles, the contact laws it offers, a model's own options. The run starts, the
+// service refuses at the handshake, and the run ends as bad input (exit 2) naming the key.
+struct RefusedByService {
+  const char* what;
+  const char* set;
+  const char* message;
+};
+
+class ServiceRefusals : public testing::TestWithParam<RefusedByService> {};
+
+TEST_P(ServiceRefusals, ExitTwoNamingTheField) {
+  const RefusedByService& b = GetParam();
+  const std::string dir = fresh_dir(std::string("refused_") + b.what);
+  const Finished f = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + dir +
+                                     " --set '" + b.set + "'",
+                                 120);
+  EXPECT_EQ(f.status, 2) << f.output;
+  EXPECT_NE(f.output.find(b.message), std::string::npos) << "output: " << f.output;
+  EXPECT_NE(read_file(dir + "/summary.json").find("\"status\": \"bad_input\""), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Handshake, ServiceRefusals,
+    testing::Values(
+        RefusedByService{"time_step", "dem.time_step=1e-4", "dem.time_step: 0.0001 s exceeds the stable step of a dense packing"},
+        RefusedByService{"contact_law", "dem.contact_law=hertz_mindlin",
+                         "dem.contact_law: 'hertz_mindlin' is not offered by dem_service"},
+        RefusedByService{"fluid_option", "fluid.options={smoothing: 2}", "fluid.options.smoothing: "}),
+    [](const testing::TestParamInfo<RefusedByService>& i) { return std::string(i.param.what); });
 
 }  // namespace
 }  // namespace cgc::test

@@ -1,0 +1,54 @@
+#pragma once
+// The coupler's share of a coupling step (DESIGN.md "One coupling step", steps 2 and 4):
+// particles to cells (porosity, and the exchange the gas treats implicitly) and cells to
+// particles (drag and pressure force), on the state of the run, with the accounting the
+// summary reports. The physics is coupler_core's; this part owns the mapper and force
+// model built for the scene.
+#include <memory>
+#include <span>
+#include <string>
+
+#include "app/scene.hpp"
+#include "app/services.hpp"
+#include "app/state.hpp"
+#include "core/grid.hpp"
+
+namespace cgc::coupling {
+class Mapper;
+class ForceModel;
+}  // namespace cgc::coupling
+
+namespace cgc::coupler {
+
+class Interphase {
+ public:
+  /// Builds the mapping and force model of `scene` on `grid`; `max_diameter` [m] (the
+  /// largest simulated diameter) picks the `auto` porosity scheme and the default
+  /// smoothing length. Throws InputError naming the scene key of a bad setting.
+  Interphase(const Scene& scene, const Grid& grid, double max_diameter);
+  ~Interphase();
+
+  /// Step 2: the porosity of the particles of `state` (into state.porosity) and the
+  /// exchange for the gas from its current velocity. The views stay valid until the next call.
+  ExchangeOut map(CouplerState& state);
+
+  /// Step 4: the fluid forces on the particles from state.gas, with the beta_i of the last
+  /// map(). `exact`: the gas has felt exactly these forces (the serial scheme), so their
+  /// momentum residual enters the statistics (unless the DEM re-evaluates the drag).
+  ForcesOut forces(CouplerState& state, bool exact);
+
+  /// The total fluid force on each particle of the last forces() call (empty before) [N].
+  std::span<const Vec3> last_force() const;
+  /// The porosity scheme in use (`auto` resolved).
+  const std::string& porosity_scheme() const { return scheme_; }
+  /// Cells where the porosity floor acted, over the run.
+  std::size_t floor_hits() const;
+
+ private:
+  bool linearised_ = false;
+  std::string scheme_;
+  std::unique_ptr<coupling::Mapper> mapper_;
+  std::unique_ptr<coupling::ForceModel> force_model_;
+};
+
+}  // namespace cgc::coupler

@@ -1,0 +1,115 @@
+#include "app/link_messages.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "plumbing/arrays.hpp"
+
+namespace cgc::coupler::messages {
+
+namespace wire = cgcosim::wire;
+
+void dem_setup(const Scene& scene, wire::DemSetup* d) {
+  plumbing::to_wire(scene.dem.gravity, d->mutable_gravity());
+  d->set_contact_law(scene.dem.contact_law);
+  wire::ContactParams* c = d->mutable_contact();
+  c->set_k_n(scene.dem.k_n);
+  c->set_restitution(scene.dem.restitution);
+  c->set_friction(scene.dem.friction);
+  c->set_k_t_ratio(scene.dem.k_t_ratio);
+  c->set_damping_t_ratio(scene.dem.damping_t_ratio);
+  plumbing::to_wire(scene.box_lo, d->mutable_box_lo());
+  plumbing::to_wire(scene.box_hi, d->mutable_box_hi());
+  for (bool w : scene.dem.walls) d->add_walls(w);
+  d->set_threads(scene.dem.threads);
+  d->set_coupling_interval(scene.coupling.interval);
+  d->set_time_step(scene.dem.time_step);
+  d->set_time_step_fraction(scene.dem.time_step_fraction);
+  d->set_skin(scene.dem.skin);
+  d->set_frozen_rotation(!scene.dem.rotation);
+  for (const auto& [k, v] : scene.dem.options) (*d->mutable_options())[k] = v;
+  const int n = static_cast<int>(scene.particles.size());
+  for (auto* a : {d->mutable_position(), d->mutable_velocity(), d->mutable_angular_velocity()}) a->Reserve(3 * n);
+  d->mutable_radius()->Reserve(n);
+  d->mutable_density()->Reserve(n);
+  for (const ParticleSpec& p : scene.particles) {
+    for (int k = 0; k < 3; ++k) d->add_position(p.position[k]);
+    for (int k = 0; k < 3; ++k) d->add_velocity(p.velocity[k]);
+    for (int k = 0; k < 3; ++k) d->add_angular_velocity(p.angular_velocity[k]);
+    d->add_radius(0.5 * p.diameter);
+    d->add_density(p.density);
+  }
+}
+
+void fluid_setup(const Scene& scene, const TimeBase& time, wire::FluidSetup* f) {
+  f->set_model(scene.fluid.model);
+  f->set_nx(scene.fluid.cells[0]);
+  f->set_ny(scene.fluid.cells[1]);
+  f->set_nz(scene.fluid.cells[2]);
+  plumbing::to_wire(scene.box_lo, f->mutable_box_lo());
+  plumbing::to_wire(scene.box_hi, f->mutable_box_hi());
+  f->set_gas_density(scene.gas.density);
+  f->set_gas_viscosity(scene.gas.viscosity);
+  if (scene.gas.inflow_schedule.empty()) {
+    f->add_inflow_time(0.0);
+    f->add_inflow_velocity(scene.gas.inflow_velocity);
+  }
+  for (const auto& [t, v] : scene.gas.inflow_schedule) {
+    f->add_inflow_time(t);
+    f->add_inflow_velocity(v);
+  }
+  f->set_threads(scene.fluid.threads);
+  f->set_tick_seconds(time.dt);
+  f->set_ticks_per_step(time.ticks_per_coupling);
+  if (scene.fluid.model == "uniform") {
+    plumbing::to_wire(scene.gas.velocity, f->mutable_uniform()->mutable_velocity());
+  } else if (scene.fluid.model == "mac") {
+    wire::MacOptions* m = f->mutable_mac();
+    m->set_pressure_tolerance(scene.fluid.pressure_tolerance);
+    m->set_max_iterations(scene.fluid.max_iterations);
+    m->set_convection(scene.fluid.convection);
+    m->set_explicit_exchange(!scene.fluid.implicit_exchange);
+    auto wall = [](WallCondition w) { return w == WallCondition::kFreeSlip ? wire::WALL_FREE_SLIP : wire::WALL_NO_SLIP; };
+    m->set_wall_x(wall(scene.fluid.wall_x));
+    m->set_wall_z(wall(scene.fluid.wall_z));
+    m->set_preconditioner(scene.fluid.preconditioner == Preconditioner::kJacobi ? wire::PRECONDITIONER_JACOBI
+                                                                                : wire::PRECONDITIONER_MULTIGRID);
+  }
+  for (const auto& [k, v] : scene.fluid.options) (*f->mutable_options())[k] = v;
+}
+
+void take_state(const wire::State& s, std::size_t n, bool with_radii, const std::string& who, DemState& into) {
+  if (with_radii) plumbing::read_scalars(s.radius(), n, "State.radius from " + who, into.radius);
+  plumbing::read_vec3(s.position(), n, "State.position from " + who, into.position);
+  plumbing::read_vec3(s.velocity(), n, "State.velocity from " + who, into.velocity);
+  if (s.angular_velocity_size() > 0)
+    plumbing::read_vec3(s.angular_velocity(), n, "State.angular_velocity from " + who, into.angular_velocity);
+  into.kinetic_energy = s.kinetic_energy();
+  into.max_overlap_ratio = s.max_overlap_ratio();
+  into.mean_contacts = s.mean_contacts();
+  into.bed_height = s.bed_height();
+  into.bulk_packing_fraction = s.bulk_packing_fraction();
+  into.steps_done = s.steps_done();
+  into.compute_seconds = s.timing().compute_seconds();
+}
+
+void take_fields(const wire::Fields& f, std::size_t cells, const std::string& who, GasState& into) {
+  plumbing::read_vec3(f.velocity(), cells, "Fields.velocity from " + who, into.velocity);
+  plumbing::read_scalars(f.pressure(), cells, "Fields.pressure from " + who, into.pressure);
+  plumbing::read_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from " + who, into.pressure_gradient);
+  into.iterations = f.iterations();
+  into.residual = f.residual();
+  into.compute_seconds = f.timing().compute_seconds();
+}
+
+DemStep take_step(const wire::DemStep& s, double interval, const std::string& who) {
+  const DemStep out{s.time_step(), s.ticks_per_step(), s.contact_time(), s.stable_time_step()};
+  if (!(out.time_step > 0.0) || !std::isfinite(out.time_step) || out.ticks_per_step < 1 ||
+      std::fabs(static_cast<double>(out.ticks_per_step) * out.time_step - interval) > 1e-9 * interval)
+    throw RunError(who + " chose a step of " + std::to_string(out.time_step) + " s x " +
+                   std::to_string(out.ticks_per_step) + " ticks, which is not the coupling interval of " +
+                   std::to_string(interval) + " s");
+  return out;
+}
+
+}  // namespace cgc::coupler::messages

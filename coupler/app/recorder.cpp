@@ -1,0 +1,226 @@
+#include "app/recorder.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "coupling/measure.hpp"
+#include "plumbing/h5.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Json vec(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+/// Writes `j` to `path` atomically: a temporary file, then a rename.
+void write_json(const Json& j, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw RunError("cannot write '" + tmp + "'");
+    f << j.dump(2) << "\n";
+    if (!f) throw RunError("cannot write '" + tmp + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw RunError("cannot rename '" + tmp + "' to '" + path + "'");
+}
+
+}  // namespace
+
+Recorder::Recorder(const Scene& scene, std::string out_dir)
+    : scene_(scene),
+      out_dir_(std::move(out_dir)),
+      grid_{scene.fluid.cells[0], scene.fluid.cells[1], scene.fluid.cells[2], scene.box_lo, scene.box_hi} {}
+
+Recorder::~Recorder() = default;
+
+void Recorder::start() {
+  start_ = last_progress_ = Clock::now();
+  run_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5");
+  run_->set_attribute("scene", scene_.text);
+  run_->set_attribute("scene_hash", scene_.hash);
+}
+
+void Recorder::set_time(const TimeBase& time, Tick end_tick) {
+  time_ = time;
+  end_tick_ = end_tick;
+  run_->set_attribute("dem_time_step", time.dt);
+  run_->set_attribute("coupling_interval", time.coupling_interval());
+}
+
+double Recorder::rms_speed(const CouplerState& s) {
+  return coupling::rms_speed(s.particles.kinetic_energy, s.total_mass);
+}
+
+void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
+  const auto t0 = Clock::now();
+  const DemState& p = s.particles;
+  run_->append("time", time_.seconds(s.tick));
+  run_->append("kinetic_energy", p.kinetic_energy);
+  run_->append("max_overlap_ratio", p.max_overlap_ratio);
+  run_->append("mean_contacts", p.mean_contacts);
+  run_->append("bed_height", p.bed_height);
+  run_->append("bulk_packing_fraction", p.bulk_packing_fraction);
+  if (scene_.needs_fluid()) {
+    run_->append("pressure_iterations", static_cast<double>(s.gas.iterations));
+    const double g = coupling::probe_pressure_gradient(grid_, s.gas.pressure, scene_.measure.probe_low,
+                                                       scene_.measure.probe_high);
+    run_->append("bed_pressure_gradient", g);
+    const double eps = coupling::slab_porosity(grid_, p.position, s.volume, scene_.measure.probe_low,
+                                               scene_.measure.probe_high);
+    run_->append("bed_porosity", eps);
+    s.series.porosity.push_back(eps);
+    s.series.rms_speed.push_back(rms_speed(s));
+    s.series.pressure_gradient.push_back(g);
+    s.series.time.push_back(time_.seconds(s.tick));
+  }
+  for (long long id : scene_.output.track) {
+    const auto i = static_cast<std::size_t>(id);
+    const std::string base = "particle_" + std::to_string(id);
+    run_->append(base + "/position", p.position[i]);
+    run_->append(base + "/velocity", p.velocity[i]);
+    run_->append(base + "/fluid_force", fluid_force.empty() ? Vec3{} : fluid_force[i]);
+  }
+  s.costs.output += since(t0);
+}
+
+void Recorder::write_frame(CouplerState& s) {
+  const auto t0 = Clock::now();
+  const plumbing::FrameParticles p{s.particles.position, s.particles.velocity, s.particles.radius};
+  const plumbing::FrameFields f{grid_.nx, grid_.ny, grid_.nz, s.porosity, s.gas.velocity, s.gas.pressure};
+  run_->write_frame(run_->frames_written(), time_.seconds(s.tick), p, &f);
+  s.costs.output += since(t0);
+}
+
+void Recorder::write_bed(const CouplerState& s) const {
+  plumbing::RunFile bed(out_dir_ + "/bed.h5");
+  bed.set_attribute("scene", scene_.text);
+  bed.set_attribute("time", time_.seconds(s.tick));
+  const DemState& p = s.particles;
+  const std::uint64_t n = p.position.size();
+  bed.write("/particles/position", &p.position.data()->x, {n, 3});
+  bed.write("/particles/velocity", &p.velocity.data()->x, {n, 3});
+  if (p.angular_velocity.size() == n) bed.write("/particles/angular_velocity", &p.angular_velocity.data()->x, {n, 3});
+  bed.write("/particles/radius", p.radius.data(), {n});
+  bed.write("/particles/fine_diameter", s.fine_diameter.data(), {n});
+  bed.write("/particles/density", s.density.data(), {n});
+}
+
+void Recorder::progress(const CouplerState& s, bool final) {
+  const auto now = Clock::now();
+  if (!final && std::chrono::duration<double>(now - last_progress_).count() < 2.0) return;
+  last_progress_ = now;
+  const double wall = since(start_);
+  const double t = time_.seconds(s.tick), t_end = time_.seconds(end_tick_);
+  const double rate = wall > 0 ? static_cast<double>(s.tick) / wall : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(end_tick_ - s.tick) / rate : 0.0;
+  char line[200];
+  std::snprintf(line, sizeof line, "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s",
+                t, t_end, 100.0 * t / t_end, rate, wall, eta);
+  log::info(line);
+}
+
+void Recorder::finish(const CouplerState& s, const RunReport& r) {
+  if (run_) run_->flush();
+  const double wall = since(start_);
+  // Decoding happens inside the waits; encoding and sending outside them.
+  const double messaging = std::max(0.0, r.dem.wait_seconds + r.fluid.wait_seconds -
+                                             (r.dem.compute_seconds + r.fluid.compute_seconds)) +
+                           r.traffic.encode_seconds;
+  const DemState& p = s.particles;
+  const bool fluid = scene_.needs_fluid();
+  const double n = static_cast<double>(p.position.size());
+  Json j;
+  j["status"] = r.status;
+  if (!r.error.empty()) j["error"] = r.error;
+  j["scene"] = scene_.name;
+  j["scene_hash"] = scene_.hash;
+  j["wall_seconds"] = wall;
+  j["sim_seconds"] = time_.seconds(s.tick);
+  j["particles"] = p.position.size();
+  j["dem_steps"] = s.tick;
+  j["dem_time_step"] = time_.dt;
+  j["coupling_interval"] = time_.coupling_interval();
+  j["coupling_steps"] = s.coupling_steps;
+  j["drag_law"] = scene_.coupling.drag_law;
+  j["gas"] = {{"density", scene_.gas.density}, {"viscosity", scene_.gas.viscosity}};
+  j["gravity"] = vec(scene_.dem.gravity);
+  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(s.tick) * n / wall : 0.0;
+  j["bed_height"] = p.bed_height;
+  j["bulk_packing_fraction"] = p.bulk_packing_fraction;
+  j["mean_contacts"] = p.mean_contacts;
+  j["max_overlap_ratio"] = p.max_overlap_ratio;
+  j["rms_speed"] = rms_speed(s);
+  if (scene_.run.settle_speed > 0.0) j["settled"] = s.settled;
+  if (fluid) {
+    j["coupling"] = {{"porosity_scheme", r.porosity_scheme},
+                     {"porosity_floor_hits", r.floor_hits},
+                     {"min_porosity_before_floor", s.stats.min_porosity},
+                     {"worst_momentum_residual", s.stats.worst_momentum_residual},
+                     {"worst_solid_volume_residual", s.stats.worst_volume_residual}};
+    const double steps = static_cast<double>(s.coupling_steps);
+    j["pressure_solve"] = {{"mean_iterations", s.coupling_steps ? static_cast<double>(s.stats.iterations_sum) / steps : 0.0},
+                           {"max_iterations", s.stats.iterations_max},
+                           {"max_final_residual", s.stats.residual_max}};
+  }
+  if (!s.series.pressure_gradient.empty()) {
+    // Means (and the gradient's standard deviation) over the second half of the run
+    // (PAPER.md: time mean with one standard deviation).
+    const double end = time_.seconds(s.tick);
+    const auto half = [&](const std::vector<double>& x) { return coupling::second_half(s.series.time, x, end); };
+    const std::vector<double> g = half(s.series.pressure_gradient);
+    j["dpdy_mean"] = coupling::mean(g);
+    j["dpdy_std"] = coupling::sample_std(g);
+    j["bed_porosity"] = coupling::mean(half(s.series.porosity));
+    // A lift-off indicator: a fixed bed is still, a fluidised one stirs.
+    j["rms_speed_mean"] = coupling::mean(half(s.series.rms_speed));
+    j["initial_bed_porosity"] = s.series.porosity.front();
+    j["inflow_velocity"] = scene_.gas.inflow_schedule.empty() ? scene_.gas.inflow_velocity
+                                                              : scene_.gas.inflow_schedule.back().second;
+    // The bed's represented diameter and density (means).
+    j["fine_diameter"] = coupling::mean(s.fine_diameter);
+    j["particle_density"] = coupling::mean(s.density);
+    j["bed_height_growth"] = p.bed_height - s.initial_bed_height;
+    j["probes"] = {scene_.measure.probe_low, scene_.measure.probe_high};
+  }
+  if (fluid)  // where the cells of run.h5's fields lie
+    j["grid"] = {{"cells", {grid_.nx, grid_.ny, grid_.nz}}, {"lo", vec(grid_.lo)}, {"hi", vec(grid_.hi)}};
+  Json share = Json::object();
+  if (wall > 0) {
+    share = {{"dem", r.dem.compute_seconds / wall},  {"fluid", r.fluid.compute_seconds / wall},
+             {"mapping", s.costs.mapping / wall},     {"forces", s.costs.forces / wall},
+             {"output", s.costs.output / wall},       {"messaging", messaging / wall}};
+  }
+  j["wall_share"] = share;
+  if (s.coupling_steps > 0) {  // the cost of one coupling step, by part
+    const double per = 1e3 / static_cast<double>(s.coupling_steps);
+    j["per_step_ms"] = {{"dem", r.dem.compute_seconds * per},     {"fluid", r.fluid.compute_seconds * per},
+                        {"mapping", s.costs.mapping * per},       {"forces", s.costs.forces * per},
+                        {"messaging", messaging * per},           {"waiting_for_dem", r.dem.wait_seconds * per},
+                        {"waiting_for_fluid", r.fluid.wait_seconds * per}};
+  }
+  j["messaging"] = {{"messages_sent", r.traffic.messages_sent},   {"messages_received", r.traffic.messages_received},
+                    {"bytes_sent", r.traffic.bytes_sent},         {"bytes_received", r.traffic.bytes_received},
+                    {"seconds", messaging}};
+  if (!scene_.output.track.empty() && !p.velocity.empty()) {
+    Json& tracked = j["tracked"];
+    for (long long id : scene_.output.track) {
+      const auto i = static_cast<std::size_t>(id);
+      tracked[std::to_string(id)] = {{"diameter", 2.0 * p.radius[i]},
+                                     {"fine_diameter", s.fine_diameter[i]},
+                                     {"density", s.density[i]},
+                                     {"final_position", vec(p.position[i])},
+                                     {"final_velocity", vec(p.velocity[i])}};
+    }
+  }
+  write_json(j, out_dir_ + "/summary.json");
+}
+
+}  // namespace cgc::coupler

@@ -1,0 +1,70 @@
+#pragma once
+// The run's output (README "Output"): run.h5 (attributes, one series row per coupling
+// step, frames), bed.h5 at the end, summary.json, and the progress lines. It measures what
+// the series hold (coupling/measure.hpp) and keeps the bed series in CouplerState.
+#include <chrono>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "app/scene.hpp"
+#include "app/services.hpp"
+#include "app/state.hpp"
+#include "core/grid.hpp"
+#include "core/ticks.hpp"
+
+namespace cgc::plumbing {
+class RunFile;
+}
+
+namespace cgc::coupler {
+
+/// How the run ended and what it cost, for summary.json.
+struct RunReport {
+  std::string status = "ok";     ///< ok | failed | bad_input
+  std::string error;             ///< why it failed
+  LinkCosts dem, fluid;          ///< the services' compute and the coupler's waits
+  LinkTraffic traffic;
+  std::string porosity_scheme;   ///< in use (fluid runs)
+  std::size_t floor_hits = 0;    ///< cells where the porosity floor acted
+};
+
+class Recorder {
+ public:
+  /// Writes into `out_dir`; nothing is created before start().
+  Recorder(const Scene& scene, std::string out_dir);
+  ~Recorder();
+
+  /// Creates run.h5 with the scene's text and hash, and starts the clock.
+  void start();
+  /// Records the time base once the DEM has chosen it (run.h5 attributes, progress).
+  void set_time(const TimeBase& time, Tick end_tick);
+  /// Appends one row of every series for the state at state.tick; `fluid_force` [N] is the
+  /// fluid force on each particle over the last step (empty: none).
+  void record(CouplerState& state, std::span<const Vec3> fluid_force);
+  /// Writes a frame of the particles and, in a fluid run, the fields; flushes run.h5.
+  void write_frame(CouplerState& state);
+  /// Writes bed.h5: the particles now, in the layout `particles.file` reads.
+  void write_bed(const CouplerState& state) const;
+  /// Prints a progress line (at most every 2 s unless `final`).
+  void progress(const CouplerState& state, bool final);
+  /// Flushes run.h5 (if started) and writes summary.json.
+  void finish(const CouplerState& state, const RunReport& report);
+
+  const std::string& out_dir() const { return out_dir_; }
+
+  /// The rms particle speed of `state` [m/s].
+  static double rms_speed(const CouplerState& state);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  const Scene& scene_;
+  std::string out_dir_;
+  Grid grid_;
+  TimeBase time_;
+  Tick end_tick_ = 0;
+  std::unique_ptr<plumbing::RunFile> run_;
+  Clock::time_point start_, last_progress_;
+};
+
+}  // namespace cgc::coupler

@@ -1,0 +1,89 @@
+#include "app/scheme.hpp"
+
+#include "core/error.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+/// A scheme that couples a gas: the two services and the coupler's interphase work.
+class GasScheme : public CouplingScheme {
+ protected:
+  explicit GasScheme(const SchemeParts& p) : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase) {}
+  DemPeer& dem_;
+  FluidPeer& fluid_;
+  Interphase& interphase_;
+};
+
+/// The gas advances first on the solid phase of the step's start; then the particles
+/// advance under the new gas fields. The exchange is then exact: the particles get
+/// minus what the gas got.
+class Serial final : public GasScheme {
+ public:
+  explicit Serial(const SchemeParts& p) : GasScheme(p) {}
+  void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
+    fluid_.send_exchange(s.tick, interphase_.map(s));
+    fluid_.advance(s.tick, next);
+    fluid_.await_fields(next, s.gas);
+    dem_.send_forces(s.tick, interphase_.forces(s, /*exact=*/true));
+    dem_.advance(s.tick, next, with_angular_velocity);
+    dem_.await_state(next, s.particles);
+  }
+};
+
+/// Jacobi: both advance at once from the step's start, the particles under the gas
+/// fields of that start (one coupling interval older than in the serial scheme).
+class Parallel final : public GasScheme {
+ public:
+  explicit Parallel(const SchemeParts& p) : GasScheme(p) {}
+  void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
+    fluid_.send_exchange(s.tick, interphase_.map(s));
+    fluid_.advance(s.tick, next);
+    dem_.send_forces(s.tick, interphase_.forces(s, /*exact=*/false));
+    dem_.advance(s.tick, next, with_angular_velocity);
+    fluid_.await_fields(next, s.gas);
+    dem_.await_state(next, s.particles);
+  }
+};
+
+/// No gas: the DEM advances on its own (no fluid force is sent).
+class DemOnly final : public CouplingScheme {
+ public:
+  explicit DemOnly(const SchemeParts& p) : dem_(p.dem) {}
+  void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
+    dem_.advance(s.tick, next, with_angular_velocity);
+    dem_.await_state(next, s.particles);
+  }
+
+ private:
+  DemPeer& dem_;
+};
+
+template <typename Scheme>
+std::unique_ptr<CouplingScheme> make(const SchemeParts& p) {
+  return std::make_unique<Scheme>(p);
+}
+
+}  // namespace
+
+const Registry<SchemeFactory>& coupling_schemes() {
+  static const Registry<SchemeFactory> registry = [] {
+    Registry<SchemeFactory> r;
+    r.add("serial", [] { return SchemeFactory{&make<Serial>}; },
+          "gas first, then the particles under the new gas (staggered; the exchange is exact)");
+    r.add("parallel", [] { return SchemeFactory{&make<Parallel>}; },
+          "gas and particles at once, the particles under the gas of the step's start (Jacobi)");
+    r.add("dem_only", [] { return SchemeFactory{&make<DemOnly>}; }, "no gas: the DEM alone");
+    return r;
+  }();
+  return registry;
+}
+
+std::unique_ptr<CouplingScheme> make_scheme(const std::string& name, const SchemeParts& parts,
+                                            const std::string& field) {
+  const SchemeFactory factory = coupling_schemes().make(name, field);
+  if (name != "dem_only" && (parts.fluid == nullptr || parts.interphase == nullptr))
+    throw InputError(field, "the '" + name + "' scheme couples a gas, but the scene has no fluid model");
+  return factory(parts);
+}
+
+}  // namespace cgc::coupler

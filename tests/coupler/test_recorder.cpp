@@ -1,0 +1,84 @@
+// The recorder (app/recorder.hpp): series rows, a frame, bed.h5 and summary.json written
+// and read back, the summary's statistics against numbers computed here.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/recorder.hpp"
+#include "plumbing/h5.hpp"
+#include "scene_fixture.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+std::string fresh_dir() {
+  const std::string d = ::testing::TempDir() + "cgc_recorder_" + std::to_string(getpid());
+  std::system(("rm -rf '" + d + "' && mkdir -p '" + d + "'").c_str());
+  return d;
+}
+
+TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
+  const Scene scene = testing::small_scene({"output.track=[1]"});
+  CouplerState s = testing::state_of(scene);
+  s.total_mass = 2.0;
+  const std::string dir = fresh_dir();
+  Recorder rec(scene, dir);
+  rec.start();
+  const TimeBase time{1e-4, 10};  // coupling steps of 1 ms
+  rec.set_time(time, 30);
+  // A pressure falling by 100 Pa/m, then by 200 and 300: the probe gradient follows.
+  const Grid grid{2, 4, 2, scene.box_lo, scene.box_hi};
+  for (int step = 0; step <= 3; ++step) {
+    s.tick = 10 * step;
+    s.coupling_steps = static_cast<std::size_t>(step);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 2; ++i) s.gas.pressure[grid.index(i, j, k)] = -100.0 * (step + 1) * (j + 0.5) * 0.02;
+    s.particles.kinetic_energy = 0.01 * step;  // rms speed sqrt(0.01 step)
+    s.particles.position[2].y = 0.05 + 0.001 * step;
+    const std::vector<Vec3> force(3, Vec3{0, 0.5 * step, 0});
+    rec.record(s, force);
+  }
+  s.particles.angular_velocity = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+  rec.write_frame(s);
+  rec.write_bed(s);
+  RunReport report;
+  report.dem.compute_seconds = 0.5;
+  report.porosity_scheme = "divided";
+  rec.finish(s, report);
+
+  const std::string h5 = dir + "/run.h5";
+  const auto dpdy = plumbing::read_dataset(h5, "/series/bed_pressure_gradient", "run.h5").values;
+  ASSERT_EQ(dpdy.size(), 4u);
+  for (int step = 0; step <= 3; ++step) EXPECT_NEAR(dpdy[step], 100.0 * (step + 1), 1e-9);
+  const auto t = plumbing::read_dataset(h5, "/series/time", "run.h5").values;
+  EXPECT_EQ(t, (std::vector<double>{0.0, 1e-3, 2e-3, 3e-3}));
+  const auto f = plumbing::read_dataset(h5, "/series/particle_1/fluid_force", "run.h5");
+  EXPECT_EQ(f.dims, (std::vector<std::uint64_t>{4, 3}));
+  EXPECT_EQ(f.values[3 * 3 + 1], 1.5);
+  EXPECT_EQ(plumbing::read_dataset(h5, "/frames/0/particles/radius", "run.h5").values.size(), 3u);
+  EXPECT_EQ(plumbing::read_attribute(h5, "scene_hash"), scene.hash);
+
+  const auto w = plumbing::read_dataset(dir + "/bed.h5", "/particles/angular_velocity", "bed.h5").values;
+  EXPECT_EQ(w[7], 8.0);
+
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["coupling_steps"], 3);
+  EXPECT_EQ(j["dem_time_step"], 1e-4);
+  // Second half of 3 ms: the rows at 2 and 3 ms (gradients 300, 400).
+  EXPECT_NEAR(j["dpdy_mean"].get<double>(), 350.0, 1e-9);
+  EXPECT_NEAR(j["dpdy_std"].get<double>(), std::sqrt(2.0 * 50.0 * 50.0), 1e-9);
+  EXPECT_NEAR(j["rms_speed_mean"].get<double>(), 0.5 * (std::sqrt(0.02) + std::sqrt(0.03)), 1e-12);
+  EXPECT_EQ(j["coupling"]["porosity_scheme"], "divided");
+  EXPECT_NEAR(j["per_step_ms"]["dem"].get<double>(), 0.5 * 1e3 / 3, 1e-9);
+  EXPECT_EQ(j["tracked"]["1"]["fine_diameter"], 0.003);
+  EXPECT_NEAR(j["bed_height_growth"].get<double>(), 0.0, 0.0);
+}
+
+}  // namespace
+}  // namespace cgc::coupler
