@@ -7,12 +7,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "app/link_messages.hpp"
 #include "app/recorder.hpp"
 #include "plumbing/h5.hpp"
 #include "scene_fixture.hpp"
 
 namespace cgc::coupler {
 namespace {
+
+namespace wire = cgcosim::wire;
 
 std::string fresh_dir() {
   const std::string d = ::testing::TempDir() + "cgc_recorder_" + std::to_string(getpid());
@@ -64,6 +67,13 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
 
   const auto w = plumbing::read_dataset(dir + "/bed.h5", "/particles/angular_velocity", "bed.h5").values;
   EXPECT_EQ(w[7], 8.0);
+  // A scene that starts from the bed gives the DEM its spins back.
+  const Scene again = testing::small_scene({"particles.list=[]", "particles.file=" + dir + "/bed.h5"});
+  ASSERT_EQ(again.particles.size(), 3u);
+  EXPECT_EQ(again.particles[2].angular_velocity, (Vec3{7, 8, 9}));
+  wire::DemSetup d;
+  messages::dem_setup(again, &d);
+  EXPECT_EQ(d.angular_velocity(4), 5.0);
 
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
