@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "app/scheme.hpp"
 #include "core/error.hpp"
 #include "core/lattice.hpp"
 #include "coupling/drag.hpp"
@@ -211,7 +212,10 @@ Scene read(SceneReader& r) {
                                   "coupling step = fluid step; a whole number of DEM steps"});
   s.coupling.drag_law = r.text({"coupling.drag_law", "single_sphere_dalla_valle",
                                 coupling::drag_laws().names(), "drag law"});
-  s.coupling.scheme = r.text({"coupling.scheme", "serial", {"serial", "parallel"},
+  // dem_only is not a choice: a scene without gas gets it.
+  std::vector<std::string> scheme_names = coupling_schemes().names();
+  std::erase(scheme_names, "dem_only");
+  s.coupling.scheme = r.text({"coupling.scheme", "serial", scheme_names,
                               "serial: gas first, then particles with the new gas; parallel: both at once on lagged data"});
   s.coupling.linearised_drag = r.boolean({"coupling.linearised_drag", false,
                                           "send beta_i and u_i so the DEM re-evaluates the drag beta_i (u_i - v) at every substep"});
