@@ -12,7 +12,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 coupling::ParticleSet particle_set(const CouplerState& s) {
   return {s.particles.position, s.particles.velocity, s.particles.radius, s.fine_diameter};
@@ -22,14 +24,18 @@ coupling::ParticleSet particle_set(const CouplerState& s) {
 
 Interphase::Interphase(const Scene& scene, const Grid& grid, double max_diameter)
     : linearised_(scene.coupling.linearised_drag) {
-  scheme_ = scene.coupling.porosity_scheme == "auto" ? coupling::recommended_scheme(grid, max_diameter)
-                                                     : scene.coupling.porosity_scheme;
+  scheme_ = scene.coupling.porosity_scheme == "auto"
+                ? coupling::recommended_scheme(grid, max_diameter)
+                : scene.coupling.porosity_scheme;
   mapper_ = std::make_unique<coupling::Mapper>(
-      grid, coupling::MappingParams{scheme_, scene.coupling.smoothing_length, scene.coupling.porosity_floor},
+      grid,
+      coupling::MappingParams{scheme_, scene.coupling.smoothing_length,
+                              scene.coupling.porosity_floor},
       max_diameter);
-  const coupling::DragLaw drag = coupling::drag_laws().make(scene.coupling.drag_law, "coupling.drag_law");
-  force_model_ = std::make_unique<coupling::ForceModel>(grid, drag, coupling::GasProps{scene.gas.density, scene.gas.viscosity},
-                                                        scene.dem.gravity);
+  const coupling::DragLaw drag =
+      coupling::drag_laws().make(scene.coupling.drag_law, "coupling.drag_law");
+  force_model_ = std::make_unique<coupling::ForceModel>(
+      grid, drag, coupling::GasProps{scene.gas.density, scene.gas.viscosity}, scene.dem.gravity);
 }
 
 Interphase::~Interphase() = default;
@@ -41,7 +47,8 @@ ExchangeOut Interphase::map(CouplerState& state) {
   state.porosity = cells.porosity;
   // The gas treats the exchange implicitly over the next step, from its velocity now.
   const coupling::Exchange& x = force_model_->exchange(ps, cells, state.gas.velocity);
-  state.stats.worst_volume_residual = std::max(state.stats.worst_volume_residual, cells.volume_residual);
+  state.stats.worst_volume_residual =
+      std::max(state.stats.worst_volume_residual, cells.volume_residual);
   state.stats.min_porosity = std::min(state.stats.min_porosity, cells.min_raw_porosity);
   state.costs.mapping += since(t0);
   return {state.porosity, x.solid_velocity /* beta-weighted (forces.hpp) */, x.beta};
@@ -52,18 +59,23 @@ ForcesOut Interphase::forces(CouplerState& state, bool exact) {
   // With the beta_i of the last exchange and the current gas velocity: in the serial scheme
   // the gas has just advanced with that exchange, so the particles get exactly minus what
   // the gas got.
-  const coupling::ParticleForces& pf = force_model_->forces(
-      particle_set(state), {state.gas.velocity, state.gas.pressure_gradient}, coupling::DragUpdate::kFrozen);
+  const coupling::ParticleForces& pf =
+      force_model_->forces(particle_set(state), {state.gas.velocity, state.gas.pressure_gradient},
+                           coupling::DragUpdate::kFrozen);
   if (exact && !linearised_)
-    state.stats.worst_momentum_residual =
-        std::max(state.stats.worst_momentum_residual, force_model_->conservation().momentum_residual);
+    state.stats.worst_momentum_residual = std::max(state.stats.worst_momentum_residual,
+                                                   force_model_->conservation().momentum_residual);
   state.costs.forces += since(t0);
   if (linearised_) return {pf.pressure, pf.beta, pf.gas_velocity};
   return {pf.total, {}, {}};
 }
 
-std::span<const Vec3> Interphase::last_force() const { return force_model_->last_forces().total; }
+std::span<const Vec3> Interphase::last_force() const {
+  return force_model_->last_forces().total;
+}
 
-std::size_t Interphase::floor_hits() const { return mapper_->floor_hits_total(); }
+std::size_t Interphase::floor_hits() const {
+  return mapper_->floor_hits_total();
+}
 
 }  // namespace cgc::coupler

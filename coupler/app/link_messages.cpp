@@ -29,7 +29,8 @@ void dem_setup(const Scene& scene, wire::DemSetup* d) {
   d->set_frozen_rotation(!scene.dem.rotation);
   for (const auto& [k, v] : scene.dem.options) (*d->mutable_options())[k] = v;
   const int n = static_cast<int>(scene.particles.size());
-  for (auto* a : {d->mutable_position(), d->mutable_velocity(), d->mutable_angular_velocity()}) a->Reserve(3 * n);
+  for (auto* a : {d->mutable_position(), d->mutable_velocity(), d->mutable_angular_velocity()})
+    a->Reserve(3 * n);
   d->mutable_radius()->Reserve(n);
   d->mutable_density()->Reserve(n);
   for (const ParticleSpec& p : scene.particles) {
@@ -69,21 +70,26 @@ void fluid_setup(const Scene& scene, const TimeBase& time, wire::FluidSetup* f) 
     m->set_max_iterations(scene.fluid.max_iterations);
     m->set_convection(scene.fluid.convection);
     m->set_explicit_exchange(!scene.fluid.implicit_exchange);
-    auto wall = [](WallCondition w) { return w == WallCondition::kFreeSlip ? wire::WALL_FREE_SLIP : wire::WALL_NO_SLIP; };
+    auto wall = [](WallCondition w) {
+      return w == WallCondition::kFreeSlip ? wire::WALL_FREE_SLIP : wire::WALL_NO_SLIP;
+    };
     m->set_wall_x(wall(scene.fluid.wall_x));
     m->set_wall_z(wall(scene.fluid.wall_z));
-    m->set_preconditioner(scene.fluid.preconditioner == Preconditioner::kJacobi ? wire::PRECONDITIONER_JACOBI
-                                                                                : wire::PRECONDITIONER_MULTIGRID);
+    m->set_preconditioner(scene.fluid.preconditioner == Preconditioner::kJacobi
+                              ? wire::PRECONDITIONER_JACOBI
+                              : wire::PRECONDITIONER_MULTIGRID);
   }
   for (const auto& [k, v] : scene.fluid.options) (*f->mutable_options())[k] = v;
 }
 
-void take_state(const wire::State& s, std::size_t n, bool with_radii, const std::string& who, DemState& into) {
+void take_state(const wire::State& s, std::size_t n, bool with_radii, const std::string& who,
+                DemState& into) {
   if (with_radii) plumbing::read_scalars(s.radius(), n, "State.radius from " + who, into.radius);
   plumbing::read_vec3(s.position(), n, "State.position from " + who, into.position);
   plumbing::read_vec3(s.velocity(), n, "State.velocity from " + who, into.velocity);
   if (s.angular_velocity_size() > 0)
-    plumbing::read_vec3(s.angular_velocity(), n, "State.angular_velocity from " + who, into.angular_velocity);
+    plumbing::read_vec3(s.angular_velocity(), n, "State.angular_velocity from " + who,
+                        into.angular_velocity);
   into.kinetic_energy = s.kinetic_energy();
   into.max_overlap_ratio = s.max_overlap_ratio();
   into.mean_contacts = s.mean_contacts();
@@ -96,7 +102,8 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
 void take_fields(const wire::Fields& f, std::size_t cells, const std::string& who, GasState& into) {
   plumbing::read_vec3(f.velocity(), cells, "Fields.velocity from " + who, into.velocity);
   plumbing::read_scalars(f.pressure(), cells, "Fields.pressure from " + who, into.pressure);
-  plumbing::read_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from " + who, into.pressure_gradient);
+  plumbing::read_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from " + who,
+                      into.pressure_gradient);
   into.iterations = f.iterations();
   into.residual = f.residual();
   into.compute_seconds = f.timing().compute_seconds();
@@ -105,10 +112,12 @@ void take_fields(const wire::Fields& f, std::size_t cells, const std::string& wh
 DemStep take_step(const wire::DemStep& s, double interval, const std::string& who) {
   const DemStep out{s.time_step(), s.ticks_per_step(), s.contact_time(), s.stable_time_step()};
   if (!(out.time_step > 0.0) || !std::isfinite(out.time_step) || out.ticks_per_step < 1 ||
-      std::fabs(static_cast<double>(out.ticks_per_step) * out.time_step - interval) > 1e-9 * interval)
+      std::fabs(static_cast<double>(out.ticks_per_step) * out.time_step - interval) >
+          1e-9 * interval)
     throw RunError(who + " chose a step of " + std::to_string(out.time_step) + " s x " +
-                   std::to_string(out.ticks_per_step) + " ticks, which is not the coupling interval of " +
-                   std::to_string(interval) + " s");
+                   std::to_string(out.ticks_per_step) +
+                   " ticks, which is not the coupling interval of " + std::to_string(interval) +
+                   " s");
   return out;
 }
 

@@ -21,11 +21,12 @@ void fluid_setup(const Scene& scene, const TimeBase& time, cgcosim::wire::FluidS
 /// Decodes a State of `n` particles into `into` (radii only `with_radii`, spins only when
 /// it carries them); throws RunError naming the field and `who` on a wrong size or a
 /// non-finite value.
-void take_state(const cgcosim::wire::State& state, std::size_t n, bool with_radii, const std::string& who,
-                DemState& into);
+void take_state(const cgcosim::wire::State& state, std::size_t n, bool with_radii,
+                const std::string& who, DemState& into);
 
 /// Decodes Fields of `cells` cells into `into`, as take_state.
-void take_fields(const cgcosim::wire::Fields& fields, std::size_t cells, const std::string& who, GasState& into);
+void take_fields(const cgcosim::wire::Fields& fields, std::size_t cells, const std::string& who,
+                 GasState& into);
 
 /// The DEM's chosen step, checked: a positive step whose whole number of ticks makes the
 /// coupling interval `interval` [s] to 1e-9 (RunError naming `who` otherwise).

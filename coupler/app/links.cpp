@@ -18,7 +18,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// The capabilities of `hello` that start with `prefix`, without it.
 std::vector<std::string> offered(const wire::Hello& hello, const std::string& prefix) {
@@ -33,13 +35,13 @@ std::vector<std::string> offered(const wire::Hello& hello, const std::string& pr
 /// One service as the coupler knows it.
 struct Peer {
   explicit Peer(std::string routing_id) : name(std::move(routing_id)) {}
-  std::string name;              ///< routing id: "dem" or "fluid"
+  std::string name;  ///< routing id: "dem" or "fluid"
   bool needed = false;
   bool connected = false;
   wire::Hello hello;
   LinkCosts costs;
-  std::size_t count = 0;         ///< particles (dem) or cells (fluid) of its arrays
-  std::deque<Envelope> early;    ///< its answers that came while another was awaited
+  std::size_t count = 0;       ///< particles (dem) or cells (fluid) of its arrays
+  std::deque<Envelope> early;  ///< its answers that came while another was awaited
 };
 
 struct Links::Impl {
@@ -48,21 +50,23 @@ struct Links::Impl {
   plumbing::CouplerSocket socket;
   double step_timeout;
   Peer dem{"dem"}, fluid{"fluid"};
-  Tick tick = 0;                 ///< of the last message sent, for messages about failures
-  double tick_seconds = 0.0;     ///< the DEM's step, once known
-  Incoming incoming;             ///< the last message received (answers are read in place)
-  Envelope taken;                ///< an early answer, moved out of its queue
+  Tick tick = 0;              ///< of the last message sent, for messages about failures
+  double tick_seconds = 0.0;  ///< the DEM's step, once known
+  Incoming incoming;          ///< the last message received (answers are read in place)
+  Envelope taken;             ///< an early answer, moved out of its queue
 
   Peer& peer(const std::string& name) {
     if (name == "dem") return dem;
     if (name == "fluid") return fluid;
-    throw ServiceFailure("a process calling itself '" + name + "' connected; only dem and fluid may");
+    throw ServiceFailure("a process calling itself '" + name +
+                         "' connected; only dem and fluid may");
   }
 
   std::string describe(const Peer& p) const {
     std::string s = p.name == "dem" ? "dem_service" : "fluid_service";
     if (p.connected && !p.hello.program().empty())
-      s += " (" + p.hello.program() + ", pid " + std::to_string(p.hello.pid()) + " on " + p.hello.host() + ")";
+      s += " (" + p.hello.program() + ", pid " + std::to_string(p.hello.pid()) + " on " +
+           p.hello.host() + ")";
     return s;
   }
 
@@ -88,7 +92,8 @@ struct Links::Impl {
   [[noreturn]] void failed(const Peer& p, const wire::Error& e) {
     if (!e.field().empty()) {  // its message starts with the field, as InputError writes it
       const std::string prefix = e.field() + ": ";
-      const std::string what = e.message().rfind(prefix, 0) == 0 ? e.message().substr(prefix.size()) : e.message();
+      const std::string what =
+          e.message().rfind(prefix, 0) == 0 ? e.message().substr(prefix.size()) : e.message();
       throw InputError(e.field(), what + " (refused by " + describe(p) + ")");
     }
     throw ServiceFailure(describe(p) + " failed: " + e.message());
@@ -99,9 +104,10 @@ struct Links::Impl {
   const Envelope& await(Peer& p, Envelope::BodyCase body, Tick at) {
     auto check = [&](const Envelope& e) -> const Envelope& {
       if (e.body_case() != body || e.sim_tick() != at)
-        throw ServiceFailure("unexpected " + plumbing::body_name(e) + " at tick " + std::to_string(e.sim_tick()) +
-                             " from " + describe(p) + "; expected " + (body == Envelope::kState ? "State" : "Fields") +
-                             " at tick " + std::to_string(at));
+        throw ServiceFailure("unexpected " + plumbing::body_name(e) + " at tick " +
+                             std::to_string(e.sim_tick()) + " from " + describe(p) + "; expected " +
+                             (body == Envelope::kState ? "State" : "Fields") + " at tick " +
+                             std::to_string(at));
       return e;
     };
     if (!p.early.empty()) {
@@ -112,15 +118,19 @@ struct Links::Impl {
     const auto t0 = Clock::now();
     const auto deadline = plumbing::Millis(static_cast<long>(step_timeout * 1000.0));
     for (;;) {
-      incoming = socket.receive(deadline - std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0));
+      incoming = socket.receive(deadline -
+                                std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0));
       switch (incoming.kind) {
         case Incoming::Kind::kTimeout:
-          throw ServiceFailure("no answer from " + describe(p) + " for " + std::to_string(step_timeout) +
-                               " s (run.step_timeout) at " + when(at) + ": it hangs or is far too slow");
+          throw ServiceFailure("no answer from " + describe(p) + " for " +
+                               std::to_string(step_timeout) + " s (run.step_timeout) at " +
+                               when(at) + ": it hangs or is far too slow");
         case Incoming::Kind::kPeerLost:
-          throw ServiceFailure(describe(peer(incoming.peer)) + " vanished (" + incoming.detail + ") at " + when(tick));
+          throw ServiceFailure(describe(peer(incoming.peer)) + " vanished (" + incoming.detail +
+                               ") at " + when(tick));
         case Incoming::Kind::kInvalid:
-          throw ServiceFailure("invalid message from " + describe(peer(incoming.peer)) + ": " + incoming.detail);
+          throw ServiceFailure("invalid message from " + describe(peer(incoming.peer)) + ": " +
+                               incoming.detail);
         case Incoming::Kind::kMessage:
           break;
       }
@@ -141,7 +151,9 @@ Links::Links(const std::string& endpoint, double step_timeout)
 
 Links::~Links() = default;
 
-const std::string& Links::endpoint() const { return impl_->socket.endpoint(); }
+const std::string& Links::endpoint() const {
+  return impl_->socket.endpoint();
+}
 
 void Links::handshake(const Scene& scene, double connect_timeout) {
   Impl& m = *impl_;
@@ -149,18 +161,22 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
   m.fluid.needed = scene.needs_fluid();
   const auto t0 = Clock::now();
   const auto limit = plumbing::Millis(static_cast<long>(connect_timeout * 1000.0));
-  auto missing = [&] { return (m.dem.needed && !m.dem.connected) || (m.fluid.needed && !m.fluid.connected); };
+  auto missing = [&] {
+    return (m.dem.needed && !m.dem.connected) || (m.fluid.needed && !m.fluid.connected);
+  };
   while (missing()) {
     const auto left = limit - std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0);
     Incoming in = m.socket.receive(std::max(left, plumbing::Millis(0)));
     if (in.kind == Incoming::Kind::kTimeout) {
       std::string who;
       if (m.dem.needed && !m.dem.connected) who += "dem_service";
-      if (m.fluid.needed && !m.fluid.connected) who += std::string(who.empty() ? "" : " and ") + "fluid_service";
+      if (m.fluid.needed && !m.fluid.connected)
+        who += std::string(who.empty() ? "" : " and ") + "fluid_service";
       throw ServiceFailure(who + " did not connect to " + m.socket.endpoint() + " within " +
                            std::to_string(connect_timeout) + " s (run.connect_timeout)");
     }
-    if (in.kind == Incoming::Kind::kPeerLost) throw ServiceFailure(in.peer + " disconnected during the handshake");
+    if (in.kind == Incoming::Kind::kPeerLost)
+      throw ServiceFailure(in.peer + " disconnected during the handshake");
     auto refuse = [&](const std::string& why) {
       Envelope err;
       err.mutable_error()->set_role(wire::ROLE_COUPLER);
@@ -169,11 +185,13 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
       throw ServiceFailure("refused " + in.peer + ": " + why);
     };
     if (in.kind == Incoming::Kind::kInvalid) refuse(in.detail);
-    if (!in.envelope.has_hello()) refuse("expected Hello first, got " + plumbing::body_name(in.envelope));
+    if (!in.envelope.has_hello())
+      refuse("expected Hello first, got " + plumbing::body_name(in.envelope));
     Peer& p = m.peer(in.peer);
     const wire::Hello& h = in.envelope.hello();
     const wire::Role want = &p == &m.dem ? wire::ROLE_DEM : wire::ROLE_FLUID;
-    if (h.role() != want) refuse("routing id '" + in.peer + "' but role " + wire::Role_Name(h.role()));
+    if (h.role() != want)
+      refuse("routing id '" + in.peer + "' but role " + wire::Role_Name(h.role()));
     if (!p.needed) refuse("this scene runs no " + m.describe(p));
     if (p.connected) refuse("a second " + m.describe(p) + " connected");
     p.connected = true;
@@ -181,12 +199,14 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
     log::info(m.describe(p), " connected");
   }
   // The scene's models against what the services offer.
-  auto require = [&](const Peer& p, const std::string& prefix, const std::string& want, const char* key) {
+  auto require = [&](const Peer& p, const std::string& prefix, const std::string& want,
+                     const char* key) {
     const std::vector<std::string> names = offered(p.hello, prefix);
     if (std::find(names.begin(), names.end(), want) != names.end()) return;
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw InputError(key, "'" + want + "' is not offered by " + m.describe(p) + " (it offers: " + list + ")");
+    throw InputError(
+        key, "'" + want + "' is not offered by " + m.describe(p) + " (it offers: " + list + ")");
   };
   require(m.dem, "contact:", scene.dem.contact_law, "dem.contact_law");
   if (m.fluid.needed) require(m.fluid, "model:", scene.fluid.model, "fluid.model");
@@ -230,8 +250,11 @@ DemStep DemLink::await_setup(const Scene& scene, DemState& into) {
   const Envelope& e = m.await(m.dem, Envelope::kState, 0);
   messages::take_state(e.state(), m.dem.count, true, m.describe(m.dem), into);
   m.dem.costs.compute_seconds += into.compute_seconds;
-  if (!e.state().has_step()) throw ServiceFailure(m.describe(m.dem) + " answered Setup without the step it chose (State.step)");
-  const DemStep step = messages::take_step(e.state().step(), scene.coupling.interval, m.describe(m.dem));
+  if (!e.state().has_step())
+    throw ServiceFailure(m.describe(m.dem) +
+                         " answered Setup without the step it chose (State.step)");
+  const DemStep step =
+      messages::take_step(e.state().step(), scene.coupling.interval, m.describe(m.dem));
   m.tick_seconds = step.time_step;
   return step;
 }
@@ -257,13 +280,16 @@ void DemLink::await_state(Tick tick, DemState& into) {
   m.dem.costs.compute_seconds += into.compute_seconds;
 }
 
-const LinkCosts& DemLink::costs() const { return links_.impl_->dem.costs; }
+const LinkCosts& DemLink::costs() const {
+  return links_.impl_->dem.costs;
+}
 
 void FluidLink::send_setup(const Scene& scene, const TimeBase& time) {
   Envelope e;
   stamp_setup(scene, e);
   messages::fluid_setup(scene, time, e.mutable_setup()->mutable_fluid());
-  links_.impl_->fluid.count = static_cast<std::size_t>(scene.fluid.cells[0]) * scene.fluid.cells[1] * scene.fluid.cells[2];
+  links_.impl_->fluid.count =
+      static_cast<std::size_t>(scene.fluid.cells[0]) * scene.fluid.cells[1] * scene.fluid.cells[2];
   links_.impl_->send(links_.impl_->fluid, e);
 }
 
@@ -271,13 +297,16 @@ void FluidLink::send_exchange(Tick tick, const ExchangeOut& x) {
   Envelope e;
   e.set_sim_tick(tick);
   e.mutable_exchange();
-  const plumbing::ArrayField arrays[] = {{wire::Exchange::kPorosityFieldNumber, x.porosity},
-                                         {wire::Exchange::kSolidVelocityFieldNumber, x.solid_velocity},
-                                         {wire::Exchange::kBetaFieldNumber, x.beta}};
+  const plumbing::ArrayField arrays[] = {
+      {wire::Exchange::kPorosityFieldNumber, x.porosity},
+      {wire::Exchange::kSolidVelocityFieldNumber, x.solid_velocity},
+      {wire::Exchange::kBetaFieldNumber, x.beta}};
   links_.impl_->send(links_.impl_->fluid, e, arrays);
 }
 
-void FluidLink::advance(Tick from, Tick until) { links_.impl_->send_advance(links_.impl_->fluid, from, until); }
+void FluidLink::advance(Tick from, Tick until) {
+  links_.impl_->send_advance(links_.impl_->fluid, from, until);
+}
 
 void FluidLink::await_fields(Tick tick, GasState& into) {
   Links::Impl& m = *links_.impl_;
@@ -286,6 +315,8 @@ void FluidLink::await_fields(Tick tick, GasState& into) {
   m.fluid.costs.compute_seconds += into.compute_seconds;
 }
 
-const LinkCosts& FluidLink::costs() const { return links_.impl_->fluid.costs; }
+const LinkCosts& FluidLink::costs() const {
+  return links_.impl_->fluid.costs;
+}
 
 }  // namespace cgc::coupler

@@ -12,7 +12,9 @@
 namespace cgc::coupler {
 
 Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint)
-    : scene_(std::move(scene)), endpoint_(std::move(endpoint)), recorder_(scene_, std::move(out_dir)) {}
+    : scene_(std::move(scene)),
+      endpoint_(std::move(endpoint)),
+      recorder_(scene_, std::move(out_dir)) {}
 
 Orchestrator::~Orchestrator() = default;
 
@@ -26,10 +28,11 @@ void Orchestrator::set_up() {
   end_tick_ = (time_.ticks(scene_.run.duration) + n - 1) / n * n;
   ticks_per_frame_ = std::max<Tick>(n, (time_.ticks(scene_.output.frame_interval) + n - 1) / n * n);
   recorder_.set_time(time_, end_tick_);
-  log::info("scene '", scene_.name, "': ", scene_.particles.size(), " particles, DEM step ", time_.dt, " s (",
-            time_.dt / step.contact_time, " of the contact time, the DEM's bound is ", step.stable_time_step, " s), ",
-            n, " DEM steps per coupling interval of ", time_.coupling_interval(), " s, ", end_tick_ / n,
-            " coupling steps");
+  log::info("scene '", scene_.name, "': ", scene_.particles.size(), " particles, DEM step ",
+            time_.dt, " s (", time_.dt / step.contact_time,
+            " of the contact time, the DEM's bound is ", step.stable_time_step, " s), ", n,
+            " DEM steps per coupling interval of ", time_.coupling_interval(), " s, ",
+            end_tick_ / n, " coupling steps");
   if (scene_.needs_fluid()) links_->fluid().send_setup(scene_, time_);
 
   const std::size_t count = scene_.particles.size();
@@ -46,20 +49,23 @@ void Orchestrator::set_up() {
     state_.total_mass += state_.density[i] * state_.volume[i];
     d_max = std::max(d_max, 2.0 * r);
   }
-  const Grid grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2], scene_.box_lo, scene_.box_hi};
+  const Grid grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2],
+                  scene_.box_lo, scene_.box_hi};
   state_.porosity.assign(grid.cells(), 1.0);
   if (scene_.needs_fluid()) {
     interphase_ = std::make_unique<Interphase>(scene_, grid, d_max);
-    log::info("porosity mapping '", interphase_->porosity_scheme(), "', drag law '", scene_.coupling.drag_law, "'");
+    log::info("porosity mapping '", interphase_->porosity_scheme(), "', drag law '",
+              scene_.coupling.drag_law, "'");
     links_->fluid().await_fields(0, state_.gas);
     account_gas();
     interphase_->map(state_);  // the porosity of frame 0
-  } else {  // no gas: still air in the frames
+  } else {                     // no gas: still air in the frames
     state_.gas.velocity.assign(grid.cells(), Vec3{});
     state_.gas.pressure.assign(grid.cells(), 0.0);
     state_.gas.pressure_gradient.assign(grid.cells(), Vec3{});
   }
-  const SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get()};
+  const SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr,
+                          interphase_.get()};
   scheme_ = make_scheme(interphase_ ? scene_.coupling.scheme : "dem_only", parts);
 }
 
@@ -133,7 +139,9 @@ int Orchestrator::run() {
     log::error("while saving the output: ", e.what());
     if (code == kExitOk) code = kExitRunFailed;
   }
-  if (code == kExitOk) log::info("results in ", recorder_.out_dir(), "/run.h5 and ", recorder_.out_dir(), "/summary.json");
+  if (code == kExitOk)
+    log::info("results in ", recorder_.out_dir(), "/run.h5 and ", recorder_.out_dir(),
+              "/summary.json");
   return code;
 }
 

@@ -18,7 +18,9 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Json vec(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+Json vec(const Vec3& v) {
+  return Json::array({v.x, v.y, v.z});
+}
 
 /// Writes `j` to `path` atomically: a temporary file, then a rename.
 void write_json(const Json& j, const std::string& path) {
@@ -29,7 +31,8 @@ void write_json(const Json& j, const std::string& path) {
     f << j.dump(2) << "\n";
     if (!f) throw RunError("cannot write '" + tmp + "'");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw RunError("cannot rename '" + tmp + "' to '" + path + "'");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw RunError("cannot rename '" + tmp + "' to '" + path + "'");
 }
 
 }  // namespace
@@ -37,7 +40,8 @@ void write_json(const Json& j, const std::string& path) {
 Recorder::Recorder(const Scene& scene, std::string out_dir)
     : scene_(scene),
       out_dir_(std::move(out_dir)),
-      grid_{scene.fluid.cells[0], scene.fluid.cells[1], scene.fluid.cells[2], scene.box_lo, scene.box_hi} {}
+      grid_{scene.fluid.cells[0], scene.fluid.cells[1], scene.fluid.cells[2], scene.box_lo,
+            scene.box_hi} {}
 
 Recorder::~Recorder() = default;
 
@@ -70,11 +74,11 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
   run_->append("bulk_packing_fraction", p.bulk_packing_fraction);
   if (scene_.needs_fluid()) {
     run_->append("pressure_iterations", static_cast<double>(s.gas.iterations));
-    const double g = coupling::probe_pressure_gradient(grid_, s.gas.pressure, scene_.measure.probe_low,
-                                                       scene_.measure.probe_high);
+    const double g = coupling::probe_pressure_gradient(
+        grid_, s.gas.pressure, scene_.measure.probe_low, scene_.measure.probe_high);
     run_->append("bed_pressure_gradient", g);
-    const double eps = coupling::slab_porosity(grid_, p.position, s.volume, scene_.measure.probe_low,
-                                               scene_.measure.probe_high);
+    const double eps = coupling::slab_porosity(grid_, p.position, s.volume,
+                                               scene_.measure.probe_low, scene_.measure.probe_high);
     run_->append("bed_porosity", eps);
     s.series.porosity.push_back(eps);
     s.series.rms_speed.push_back(rms_speed(s));
@@ -94,7 +98,8 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
 void Recorder::write_frame(CouplerState& s) {
   const auto t0 = Clock::now();
   const plumbing::FrameParticles p{s.particles.position, s.particles.velocity, s.particles.radius};
-  const plumbing::FrameFields f{grid_.nx, grid_.ny, grid_.nz, s.porosity, s.gas.velocity, s.gas.pressure};
+  const plumbing::FrameFields f{grid_.nx,   grid_.ny,       grid_.nz,
+                                s.porosity, s.gas.velocity, s.gas.pressure};
   run_->write_frame(run_->frames_written(), time_.seconds(s.tick), p, &f);
   s.costs.output += since(t0);
 }
@@ -107,7 +112,8 @@ void Recorder::write_bed(const CouplerState& s) const {
   const std::uint64_t n = p.position.size();
   bed.write("/particles/position", &p.position.data()->x, {n, 3});
   bed.write("/particles/velocity", &p.velocity.data()->x, {n, 3});
-  if (p.angular_velocity.size() == n) bed.write("/particles/angular_velocity", &p.angular_velocity.data()->x, {n, 3});
+  if (p.angular_velocity.size() == n)
+    bed.write("/particles/angular_velocity", &p.angular_velocity.data()->x, {n, 3});
   bed.write("/particles/radius", p.radius.data(), {n});
   bed.write("/particles/fine_diameter", s.fine_diameter.data(), {n});
   bed.write("/particles/density", s.density.data(), {n});
@@ -122,8 +128,9 @@ void Recorder::progress(const CouplerState& s, bool final) {
   const double rate = wall > 0 ? static_cast<double>(s.tick) / wall : 0.0;
   const double eta = rate > 0 ? static_cast<double>(end_tick_ - s.tick) / rate : 0.0;
   char line[200];
-  std::snprintf(line, sizeof line, "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s",
-                t, t_end, 100.0 * t / t_end, rate, wall, eta);
+  std::snprintf(line, sizeof line,
+                "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s", t, t_end,
+                100.0 * t / t_end, rate, wall, eta);
   log::info(line);
 }
 
@@ -166,15 +173,19 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
                      {"worst_momentum_residual", s.stats.worst_momentum_residual},
                      {"worst_solid_volume_residual", s.stats.worst_volume_residual}};
     const double steps = static_cast<double>(s.coupling_steps);
-    j["pressure_solve"] = {{"mean_iterations", s.coupling_steps ? static_cast<double>(s.stats.iterations_sum) / steps : 0.0},
-                           {"max_iterations", s.stats.iterations_max},
-                           {"max_final_residual", s.stats.residual_max}};
+    j["pressure_solve"] = {
+        {"mean_iterations",
+         s.coupling_steps ? static_cast<double>(s.stats.iterations_sum) / steps : 0.0},
+        {"max_iterations", s.stats.iterations_max},
+        {"max_final_residual", s.stats.residual_max}};
   }
   if (!s.series.pressure_gradient.empty()) {
     // Means (and the gradient's standard deviation) over the second half of the run
     // (PAPER.md: time mean with one standard deviation).
     const double end = time_.seconds(s.tick);
-    const auto half = [&](const std::vector<double>& x) { return coupling::second_half(s.series.time, x, end); };
+    const auto half = [&](const std::vector<double>& x) {
+      return coupling::second_half(s.series.time, x, end);
+    };
     const std::vector<double> g = half(s.series.pressure_gradient);
     j["dpdy_mean"] = coupling::mean(g);
     j["dpdy_std"] = coupling::sample_std(g);
@@ -182,8 +193,9 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
     // A lift-off indicator: a fixed bed is still, a fluidised one stirs.
     j["rms_speed_mean"] = coupling::mean(half(s.series.rms_speed));
     j["initial_bed_porosity"] = s.series.porosity.front();
-    j["inflow_velocity"] = scene_.gas.inflow_schedule.empty() ? scene_.gas.inflow_velocity
-                                                              : scene_.gas.inflow_schedule.back().second;
+    j["inflow_velocity"] = scene_.gas.inflow_schedule.empty()
+                               ? scene_.gas.inflow_velocity
+                               : scene_.gas.inflow_schedule.back().second;
     // The bed's represented diameter and density (means).
     j["fine_diameter"] = coupling::mean(s.fine_diameter);
     j["particle_density"] = coupling::mean(s.density);
@@ -191,23 +203,29 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
     j["probes"] = {scene_.measure.probe_low, scene_.measure.probe_high};
   }
   if (fluid)  // where the cells of run.h5's fields lie
-    j["grid"] = {{"cells", {grid_.nx, grid_.ny, grid_.nz}}, {"lo", vec(grid_.lo)}, {"hi", vec(grid_.hi)}};
+    j["grid"] = {
+        {"cells", {grid_.nx, grid_.ny, grid_.nz}}, {"lo", vec(grid_.lo)}, {"hi", vec(grid_.hi)}};
   Json share = Json::object();
   if (wall > 0) {
-    share = {{"dem", r.dem.compute_seconds / wall},  {"fluid", r.fluid.compute_seconds / wall},
-             {"mapping", s.costs.mapping / wall},     {"forces", s.costs.forces / wall},
-             {"output", s.costs.output / wall},       {"messaging", messaging / wall}};
+    share = {{"dem", r.dem.compute_seconds / wall}, {"fluid", r.fluid.compute_seconds / wall},
+             {"mapping", s.costs.mapping / wall},   {"forces", s.costs.forces / wall},
+             {"output", s.costs.output / wall},     {"messaging", messaging / wall}};
   }
   j["wall_share"] = share;
   if (s.coupling_steps > 0) {  // the cost of one coupling step, by part
     const double per = 1e3 / static_cast<double>(s.coupling_steps);
-    j["per_step_ms"] = {{"dem", r.dem.compute_seconds * per},     {"fluid", r.fluid.compute_seconds * per},
-                        {"mapping", s.costs.mapping * per},       {"forces", s.costs.forces * per},
-                        {"messaging", messaging * per},           {"waiting_for_dem", r.dem.wait_seconds * per},
+    j["per_step_ms"] = {{"dem", r.dem.compute_seconds * per},
+                        {"fluid", r.fluid.compute_seconds * per},
+                        {"mapping", s.costs.mapping * per},
+                        {"forces", s.costs.forces * per},
+                        {"messaging", messaging * per},
+                        {"waiting_for_dem", r.dem.wait_seconds * per},
                         {"waiting_for_fluid", r.fluid.wait_seconds * per}};
   }
-  j["messaging"] = {{"messages_sent", r.traffic.messages_sent},   {"messages_received", r.traffic.messages_received},
-                    {"bytes_sent", r.traffic.bytes_sent},         {"bytes_received", r.traffic.bytes_received},
+  j["messaging"] = {{"messages_sent", r.traffic.messages_sent},
+                    {"messages_received", r.traffic.messages_received},
+                    {"bytes_sent", r.traffic.bytes_sent},
+                    {"bytes_received", r.traffic.bytes_received},
                     {"seconds", messaging}};
   if (!scene_.output.track.empty() && !p.velocity.empty()) {
     Json& tracked = j["tracked"];

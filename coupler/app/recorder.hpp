@@ -21,12 +21,12 @@ namespace cgc::coupler {
 
 /// How the run ended and what it cost, for summary.json.
 struct RunReport {
-  std::string status = "ok";     ///< ok | failed | bad_input
-  std::string error;             ///< why it failed
-  LinkCosts dem, fluid;          ///< the services' compute and the coupler's waits
+  std::string status = "ok";  ///< ok | failed | bad_input
+  std::string error;          ///< why it failed
+  LinkCosts dem, fluid;       ///< the services' compute and the coupler's waits
   LinkTraffic traffic;
-  std::string porosity_scheme;   ///< in use (fluid runs)
-  std::size_t floor_hits = 0;    ///< cells where the porosity floor acted
+  std::string porosity_scheme;  ///< in use (fluid runs)
+  std::size_t floor_hits = 0;   ///< cells where the porosity floor acted
 };
 
 class Recorder {

@@ -8,7 +8,8 @@ namespace {
 /// A scheme that couples a gas: the two services and the coupler's interphase work.
 class GasScheme : public CouplingScheme {
  protected:
-  explicit GasScheme(const SchemeParts& p) : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase) {}
+  explicit GasScheme(const SchemeParts& p)
+      : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase) {}
   DemPeer& dem_;
   FluidPeer& fluid_;
   Interphase& interphase_;
@@ -68,11 +69,14 @@ std::unique_ptr<CouplingScheme> make(const SchemeParts& p) {
 const Registry<SchemeFactory>& coupling_schemes() {
   static const Registry<SchemeFactory> registry = [] {
     Registry<SchemeFactory> r;
-    r.add("serial", [] { return SchemeFactory{&make<Serial>}; },
-          "gas first, then the particles under the new gas (staggered; the exchange is exact)");
-    r.add("parallel", [] { return SchemeFactory{&make<Parallel>}; },
-          "gas and particles at once, the particles under the gas of the step's start (Jacobi)");
-    r.add("dem_only", [] { return SchemeFactory{&make<DemOnly>}; }, "no gas: the DEM alone");
+    r.add(
+        "serial", [] { return SchemeFactory{&make<Serial>}; },
+        "gas first, then the particles under the new gas (staggered; the exchange is exact)");
+    r.add(
+        "parallel", [] { return SchemeFactory{&make<Parallel>}; },
+        "gas and particles at once, the particles under the gas of the step's start (Jacobi)");
+    r.add(
+        "dem_only", [] { return SchemeFactory{&make<DemOnly>}; }, "no gas: the DEM alone");
     return r;
   }();
   return registry;
@@ -82,7 +86,8 @@ std::unique_ptr<CouplingScheme> make_scheme(const std::string& name, const Schem
                                             const std::string& field) {
   const SchemeFactory factory = coupling_schemes().make(name, field);
   if (name != "dem_only" && (parts.fluid == nullptr || parts.interphase == nullptr))
-    throw InputError(field, "the '" + name + "' scheme couples a gas, but the scene has no fluid model");
+    throw InputError(field,
+                     "the '" + name + "' scheme couples a gas, but the scene has no fluid model");
   return factory(parts);
 }
 

@@ -15,14 +15,15 @@ namespace cgc::coupler {
 
 /// The particles at a tick as the DEM reports them, by particle id.
 struct DemState {
-  std::vector<Vec3> position;          ///< centres [m]
-  std::vector<Vec3> velocity;          ///< [m/s]
-  std::vector<Vec3> angular_velocity;  ///< [rad/s]; only as fresh as the last answer that carried it
-  std::vector<double> radius;          ///< [m]; from the answer to Setup
-  double kinetic_energy = 0.0;         ///< translational + rotational [J]
-  double max_overlap_ratio = 0.0;      ///< largest overlap / diameter [-]
-  double mean_contacts = 0.0;          ///< contacts per particle [-]
-  double bed_height = 0.0;             ///< [m]
+  std::vector<Vec3> position;  ///< centres [m]
+  std::vector<Vec3> velocity;  ///< [m/s]
+  std::vector<Vec3>
+      angular_velocity;            ///< [rad/s]; only as fresh as the last answer that carried it
+  std::vector<double> radius;      ///< [m]; from the answer to Setup
+  double kinetic_energy = 0.0;     ///< translational + rotational [J]
+  double max_overlap_ratio = 0.0;  ///< largest overlap / diameter [-]
+  double mean_contacts = 0.0;      ///< contacts per particle [-]
+  double bed_height = 0.0;         ///< [m]
   double bulk_packing_fraction = 0.0;  ///< [-]
   Tick steps_done = 0;                 ///< DEM steps since Setup
   double compute_seconds = 0.0;        ///< the DEM's own compute time for this answer [s]
@@ -40,9 +41,9 @@ struct GasState {
 
 /// The step the DEM chose for the scene's particles and contact law (its answer to Setup).
 struct DemStep {
-  double time_step = 0.0;       ///< one tick [s]
-  Tick ticks_per_step = 1;      ///< DEM steps in one coupling interval
-  double contact_time = 0.0;    ///< of the lightest pair [s]
+  double time_step = 0.0;         ///< one tick [s]
+  Tick ticks_per_step = 1;        ///< DEM steps in one coupling interval
+  double contact_time = 0.0;      ///< of the lightest pair [s]
   double stable_time_step = 0.0;  ///< the DEM's bound [s]
 };
 
@@ -57,9 +58,9 @@ struct ForcesOut {
 
 /// The solid phase per cell for the next fluid step (views, valid during the call).
 struct ExchangeOut {
-  std::span<const double> porosity;        ///< [-]
-  std::span<const Vec3> solid_velocity;    ///< beta-weighted [m/s]
-  std::span<const double> beta;            ///< [kg/(m^3 s)]
+  std::span<const double> porosity;      ///< [-]
+  std::span<const Vec3> solid_velocity;  ///< beta-weighted [m/s]
+  std::span<const double> beta;          ///< [kg/(m^3 s)]
 };
 
 /// What the coupler spent on one service [s].

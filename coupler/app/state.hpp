@@ -13,10 +13,10 @@ namespace cgc::coupler {
 
 /// Per coupling step of a fluid run, for the summary's second-half statistics.
 struct BedSeries {
-  std::vector<double> time;                   ///< [s]
-  std::vector<double> pressure_gradient;      ///< between the probes [Pa/m]
-  std::vector<double> porosity;               ///< of the slab between the probes [-]
-  std::vector<double> rms_speed;              ///< [m/s]
+  std::vector<double> time;               ///< [s]
+  std::vector<double> pressure_gradient;  ///< between the probes [Pa/m]
+  std::vector<double> porosity;           ///< of the slab between the probes [-]
+  std::vector<double> rms_speed;          ///< [m/s]
 };
 
 /// Running statistics of the coupling itself (summary.json "coupling", "pressure_solve").
@@ -26,7 +26,7 @@ struct CouplingStats {
   double min_porosity = 1.0;             ///< smallest mapped porosity before the floor [-]
   long long iterations_sum = 0;          ///< pressure-solver iterations, summed over steps
   int iterations_max = 0;
-  double residual_max = 0.0;             ///< largest final pressure-solve residual [-]
+  double residual_max = 0.0;  ///< largest final pressure-solve residual [-]
 };
 
 /// Where the coupler's own time went [s] (the services report theirs in their answers).
@@ -37,17 +37,17 @@ struct CouplerCosts {
 };
 
 struct CouplerState {
-  Tick tick = 0;                     ///< simulated time, in ticks of the DEM step
+  Tick tick = 0;  ///< simulated time, in ticks of the DEM step
   std::size_t coupling_steps = 0;
-  DemState particles;                ///< as last reported by the DEM
-  GasState gas;                      ///< as last reported by the fluid (zero fields without one)
-  std::vector<double> porosity;      ///< last mapped porosity per cell [-]
-  std::vector<double> fine_diameter; ///< d_f by particle [m]
-  std::vector<double> density;       ///< by particle [kg/m^3]
-  std::vector<double> volume;        ///< simulated volume by particle [m^3]
-  double total_mass = 0.0;           ///< [kg]
-  double initial_bed_height = 0.0;   ///< [m]
-  bool settled = false;              ///< the run.settle_speed criterion was met
+  DemState particles;                 ///< as last reported by the DEM
+  GasState gas;                       ///< as last reported by the fluid (zero fields without one)
+  std::vector<double> porosity;       ///< last mapped porosity per cell [-]
+  std::vector<double> fine_diameter;  ///< d_f by particle [m]
+  std::vector<double> density;        ///< by particle [kg/m^3]
+  std::vector<double> volume;         ///< simulated volume by particle [m^3]
+  double total_mass = 0.0;            ///< [kg]
+  double initial_bed_height = 0.0;    ///< [m]
+  bool settled = false;               ///< the run.settle_speed criterion was met
   BedSeries series;
   CouplingStats stats;
   CouplerCosts costs;

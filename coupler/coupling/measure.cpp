@@ -17,12 +17,14 @@ double plane_pressure(const Grid& grid, std::span<const double> pressure, double
   return sum / (static_cast<double>(grid.nx) * grid.nz);
 }
 
-double probe_pressure_gradient(const Grid& grid, std::span<const double> pressure, double y_low, double y_high) {
-  return -(plane_pressure(grid, pressure, y_high) - plane_pressure(grid, pressure, y_low)) / (y_high - y_low);
+double probe_pressure_gradient(const Grid& grid, std::span<const double> pressure, double y_low,
+                               double y_high) {
+  return -(plane_pressure(grid, pressure, y_high) - plane_pressure(grid, pressure, y_low)) /
+         (y_high - y_low);
 }
 
-double slab_porosity(const Grid& grid, std::span<const Vec3> position, std::span<const double> volume,
-                     double y_low, double y_high) {
+double slab_porosity(const Grid& grid, std::span<const Vec3> position,
+                     std::span<const double> volume, double y_low, double y_high) {
   double solid = 0.0;
   for (std::size_t i = 0; i < position.size(); ++i)
     if (position[i].y >= y_low && position[i].y < y_high) solid += volume[i];
@@ -34,7 +36,8 @@ double rms_speed(double kinetic_energy, double mass) {
   return mass > 0.0 ? std::sqrt(2.0 * kinetic_energy / mass) : 0.0;
 }
 
-std::vector<double> second_half(std::span<const double> time, std::span<const double> values, double end) {
+std::vector<double> second_half(std::span<const double> time, std::span<const double> values,
+                                double end) {
   const double half = 0.5 * end;
   std::vector<double> kept;
   for (std::size_t k = 0; k < values.size(); ++k)

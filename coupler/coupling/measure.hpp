@@ -18,13 +18,14 @@ double plane_pressure(const Grid& grid, std::span<const double> pressure, double
 
 /// The bed pressure gradient between the planes at `y_low` < `y_high` [Pa/m], positive
 /// when the pressure falls upwards (as the Ergun equation gives it).
-double probe_pressure_gradient(const Grid& grid, std::span<const double> pressure, double y_low, double y_high);
+double probe_pressure_gradient(const Grid& grid, std::span<const double> pressure, double y_low,
+                               double y_high);
 
 /// Porosity of the slab `y_low` <= y < `y_high` over the box's x-z extent, counting each
 /// particle's volume `volume[i]` [m^3] where its centre lies [-]. A slab many diameters
 /// thick makes the centre rule exact to the few grains that straddle its faces.
-double slab_porosity(const Grid& grid, std::span<const Vec3> position, std::span<const double> volume,
-                     double y_low, double y_high);
+double slab_porosity(const Grid& grid, std::span<const Vec3> position,
+                     std::span<const double> volume, double y_low, double y_high);
 
 /// The rms particle speed sqrt(2 KE / M) [m/s] of kinetic energy `kinetic_energy` [J]
 /// and total mass `mass` [kg]; 0 for no mass.
@@ -32,7 +33,8 @@ double rms_speed(double kinetic_energy, double mass);
 
 /// The entries of `values` whose time `time[k]` is at least half of `end` [s] (the
 /// second half of a run that ended at `end`).
-std::vector<double> second_half(std::span<const double> time, std::span<const double> values, double end);
+std::vector<double> second_half(std::span<const double> time, std::span<const double> values,
+                                double end);
 
 /// Arithmetic mean (0 for no values).
 double mean(std::span<const double> values);

@@ -42,7 +42,8 @@ inline CouplerState state_of(const Scene& scene) {
     s.density.push_back(p.density);
     s.volume.push_back(3.14159265358979323846 / 6.0 * p.diameter * p.diameter * p.diameter);
   }
-  const std::size_t cells = static_cast<std::size_t>(scene.fluid.cells[0]) * scene.fluid.cells[1] * scene.fluid.cells[2];
+  const std::size_t cells =
+      static_cast<std::size_t>(scene.fluid.cells[0]) * scene.fluid.cells[1] * scene.fluid.cells[2];
   s.gas.velocity.assign(cells, Vec3{});
   s.gas.pressure.assign(cells, 0.0);
   s.gas.pressure_gradient.assign(cells, Vec3{});

@@ -14,9 +14,10 @@ namespace wire = cgcosim::wire;
 
 TEST(LinkMessages, DemSetupCarriesTheSceneOnce) {
   const Scene s = testing::small_scene(
-      {"dem.gravity=[0, -9.81, 0]", "dem.stiffness=2.0e4", "dem.restitution=0.7", "dem.friction=0.3",
-       "dem.tangential_stiffness_ratio=0.25", "dem.tangential_damping_ratio=0.5", "dem.skin=0.001",
-       "dem.rotation=false", "dem.time_step=1.0e-5", "dem.time_step_fraction=0.04", "dem.walls.y_max=false",
+      {"dem.gravity=[0, -9.81, 0]", "dem.stiffness=2.0e4", "dem.restitution=0.7",
+       "dem.friction=0.3", "dem.tangential_stiffness_ratio=0.25",
+       "dem.tangential_damping_ratio=0.5", "dem.skin=0.001", "dem.rotation=false",
+       "dem.time_step=1.0e-5", "dem.time_step_fraction=0.04", "dem.walls.y_max=false",
        "dem.options={engine_knob: 3}"});
   wire::DemSetup d;
   messages::dem_setup(s, &d);
@@ -45,9 +46,10 @@ TEST(LinkMessages, DemSetupCarriesTheSceneOnce) {
 }
 
 TEST(LinkMessages, FluidSetupCarriesOnlyTheChosenModelsOptionsTyped) {
-  const Scene mac = testing::small_scene({"fluid.wall_x=free_slip", "fluid.preconditioner=jacobi",
-                                          "fluid.convection=false", "fluid.implicit_exchange=false",
-                                          "fluid.pressure_tolerance=1.0e-6", "fluid.max_iterations=77"});
+  const Scene mac =
+      testing::small_scene({"fluid.wall_x=free_slip", "fluid.preconditioner=jacobi",
+                            "fluid.convection=false", "fluid.implicit_exchange=false",
+                            "fluid.pressure_tolerance=1.0e-6", "fluid.max_iterations=77"});
   wire::FluidSetup f;
   messages::fluid_setup(mac, TimeBase{2.5e-5, 40}, &f);
   EXPECT_EQ(f.tick_seconds(), 2.5e-5);
@@ -99,7 +101,9 @@ TEST(LinkMessages, StateAndFieldsDecodeIntoTheRunsStructs) {
     messages::take_state(st, 2, false, "dem_service (pid 7)", d);
     FAIL();
   } catch (const RunError& e) {
-    EXPECT_NE(std::string(e.what()).find("State.velocity from dem_service (pid 7)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("State.velocity from dem_service (pid 7)"),
+              std::string::npos)
+        << e.what();
   }
 
   wire::Fields f;

@@ -39,7 +39,8 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
     s.coupling_steps = static_cast<std::size_t>(step);
     for (int k = 0; k < 2; ++k)
       for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 2; ++i) s.gas.pressure[grid.index(i, j, k)] = -100.0 * (step + 1) * (j + 0.5) * 0.02;
+        for (int i = 0; i < 2; ++i)
+          s.gas.pressure[grid.index(i, j, k)] = -100.0 * (step + 1) * (j + 0.5) * 0.02;
     s.particles.kinetic_energy = 0.01 * step;  // rms speed sqrt(0.01 step)
     s.particles.position[2].y = 0.05 + 0.001 * step;
     const std::vector<Vec3> force(3, Vec3{0, 0.5 * step, 0});
@@ -65,10 +66,12 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   EXPECT_EQ(plumbing::read_dataset(h5, "/frames/0/particles/radius", "run.h5").values.size(), 3u);
   EXPECT_EQ(plumbing::read_attribute(h5, "scene_hash"), scene.hash);
 
-  const auto w = plumbing::read_dataset(dir + "/bed.h5", "/particles/angular_velocity", "bed.h5").values;
+  const auto w =
+      plumbing::read_dataset(dir + "/bed.h5", "/particles/angular_velocity", "bed.h5").values;
   EXPECT_EQ(w[7], 8.0);
   // A scene that starts from the bed gives the DEM its spins back.
-  const Scene again = testing::small_scene({"particles.list=[]", "particles.file=" + dir + "/bed.h5"});
+  const Scene again =
+      testing::small_scene({"particles.list=[]", "particles.file=" + dir + "/bed.h5"});
   ASSERT_EQ(again.particles.size(), 3u);
   EXPECT_EQ(again.particles[2].angular_velocity, (Vec3{7, 8, 9}));
   wire::DemSetup d;

@@ -27,9 +27,12 @@ class FakeDem final : public DemPeer {
     beta.assign(f.beta.begin(), f.beta.end());
   }
   void advance(Tick from, Tick until, bool spin) override {
-    log_.push_back("dem.advance@" + std::to_string(from) + "-" + std::to_string(until) + (spin ? "+spin" : ""));
+    log_.push_back("dem.advance@" + std::to_string(from) + "-" + std::to_string(until) +
+                   (spin ? "+spin" : ""));
   }
-  void await_state(Tick tick, DemState&) override { log_.push_back("dem.await@" + std::to_string(tick)); }
+  void await_state(Tick tick, DemState&) override {
+    log_.push_back("dem.await@" + std::to_string(tick));
+  }
   std::vector<Vec3> force;
   std::vector<double> beta;
 
@@ -74,8 +77,8 @@ struct Rig {
 TEST(Schemes, SerialAdvancesTheGasFirstAndPushesTheParticlesWithTheNewGas) {
   Rig r;
   r.make("serial")->step(10, false, r.state);
-  EXPECT_EQ(r.log, (Calls{"fluid.exchange@0", "fluid.advance@0-10", "fluid.await@10", "dem.forces@0",
-                          "dem.advance@0-10", "dem.await@10"}));
+  EXPECT_EQ(r.log, (Calls{"fluid.exchange@0", "fluid.advance@0-10", "fluid.await@10",
+                          "dem.forces@0", "dem.advance@0-10", "dem.await@10"}));
   // Still particles in gas now rising at 1 m/s: drag up, F_i = beta_i * 1 m/s (no gravity,
   // so no buoyancy; the fake gas has no pressure gradient).
   ASSERT_EQ(r.dem.force.size(), 3u);
@@ -92,8 +95,8 @@ TEST(Schemes, SerialAdvancesTheGasFirstAndPushesTheParticlesWithTheNewGas) {
 TEST(Schemes, ParallelPushesTheParticlesWithTheGasOfTheStepsStart) {
   Rig r;
   r.make("parallel")->step(10, false, r.state);
-  EXPECT_EQ(r.log, (Calls{"fluid.exchange@0", "fluid.advance@0-10", "dem.forces@0", "dem.advance@0-10",
-                          "fluid.await@10", "dem.await@10"}));
+  EXPECT_EQ(r.log, (Calls{"fluid.exchange@0", "fluid.advance@0-10", "dem.forces@0",
+                          "dem.advance@0-10", "fluid.await@10", "dem.await@10"}));
   // The gas of tick 0 is still: no force at all.
   for (const Vec3& f : r.dem.force) EXPECT_EQ(f, Vec3{});
   // The lagged forces do not balance the gas's exchange, so no residual is claimed.
@@ -125,7 +128,8 @@ TEST(Schemes, UnknownOrUnfitSchemesAreRefusedNamingTheKey) {
     FAIL() << "an unknown scheme was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "coupling.scheme");
-    EXPECT_NE(std::string(e.what()).find("valid: dem_only, parallel, serial"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("valid: dem_only, parallel, serial"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(make_scheme("serial", SchemeParts{r.dem}), InputError);
 }
