@@ -6,6 +6,7 @@ add_library(coupler_core STATIC
   coupling/interpolation.cpp
   coupling/mapping.cpp
   coupling/measure.cpp
+  coupling/statistics.cpp
   coupling/particles.cpp
   coupling/smoothing.cpp
   coupling/sphere_overlap.cpp)

@@ -128,9 +128,18 @@ def main():
         print(f"  bed: height {s['bed_height']:.4f} m, bulk packing fraction {s['bulk_packing_fraction']:.4f}, "
               f"{s['mean_contacts']:.2f} contacts per particle, rms speed {s['rms_speed']:.2g} m/s"
               + (f", settled: {s['settled']}" if "settled" in s else ""))
+    if "stop" in s:
+        st = s["stop"]
+        print(f"  run.stop_when: {st['reason']} at t = {st['time']:.4g} s, tolerance {st['tolerance']:g}"
+              + ("" if st["precision_reached"] else " NOT reached"))
+        for name, e in st["series"].items():
+            print(f"    {name}: {e['mean']:.6g} +- {e['standard_error']:.2g} (standard error), transient to "
+                  f"{e['transient_end_time']:.3g} s, correlation time {e['correlation_time']:.3g} s, "
+                  f"{e['effective_samples']:.0f} effective samples")
     if "dpdy_mean" in s and has_bed:
         b = bed_figures(s)
-        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g} Pa/m at v0 = {b['v0']:g} m/s;"
+        sem = f" (standard error of the mean {s['dpdy_sem']:.2g})" if "dpdy_sem" in s else ""
+        print(f"  bed pressure gradient (second half): {s['dpdy_mean']:.5g} +- {s['dpdy_std']:.3g}{sem} Pa/m at v0 = {b['v0']:g} m/s;"
               f" Ergun {b['ergun']:.5g} Pa/m (d = {1e3 * b['d']:.3g} mm, eps = {b['eps']:.4f}), bed weight {b['weight']:.5g} Pa/m"
               f" (eps = {s['initial_bed_porosity']:.4f} as packed);"
               f" bed height growth {1e3 * s.get('bed_height_growth', 0):.2f} mm"

@@ -198,6 +198,36 @@ std::string SceneReader::text(const TextSpec& s) {
   return v;
 }
 
+std::vector<std::string> SceneReader::texts(const TextsSpec& s) {
+  std::string choices, def = "required";
+  for (const auto& c : s.choices) choices += (choices.empty() ? "" : ", ") + c;
+  if (s.def) {
+    def = "[";
+    for (const auto& d : *s.def) def += (def.size() > 1 ? ", " : "") + d;
+    def += "]";
+  }
+  declare(s.key, "list of text", def, choices, "", s.doc);
+  const YAML::Node n = find(s.key);
+  const std::string p = path(s.key);
+  if (absent(n)) {
+    if (s.def) return *s.def;
+    if (describe_) return {};
+    missing(p, s.doc);
+  }
+  used_->insert(p);
+  if (!n.IsSequence() || n.size() == 0) throw InputError(p, "expected a list of at least one of " + choices + ", got " + shown(n));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string at = p + "[" + std::to_string(i) + "]";
+    if (!n[i].IsScalar()) throw InputError(at, "expected text, got " + shown(n[i]));
+    const std::string v = n[i].Scalar();
+    if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
+      throw InputError(at, "'" + v + "' is not one of " + choices);
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::map<std::string, std::string> SceneReader::text_map(const TextMapSpec& s) {
   declare(s.key, "mapping", "{}", "key: value", "", s.doc);
   std::map<std::string, std::string> out;

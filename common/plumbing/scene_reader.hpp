@@ -74,6 +74,14 @@ struct NumbersSpec {
   const char* doc = "";
 };
 
+/// A list of texts, each one of `choices`.
+struct TextsSpec {
+  const char* key;
+  std::optional<std::vector<std::string>> def = std::nullopt;
+  std::vector<std::string> choices = {};
+  const char* doc = "";
+};
+
 /// A free-form mapping of scalar values, kept as text (options of a model that the scene
 /// reader does not know; its service validates them).
 struct TextMapSpec {
@@ -98,6 +106,8 @@ class SceneReader {
   bool boolean(const BoolSpec& s);
   Vec3 vec3(const Vec3Spec& s);
   std::vector<double> numbers(const NumbersSpec& s);
+  /// A list of texts, each one of the choices (at least one entry).
+  std::vector<std::string> texts(const TextsSpec& s);
   /// Every entry of the mapping at `key` as text (empty when absent); a nested section or
   /// list as a value is refused.
   std::map<std::string, std::string> text_map(const TextMapSpec& s);

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/sphere.hpp"
+#include "coupling/statistics.hpp"
 
 namespace cgc::coupler {
 
@@ -69,6 +70,31 @@ void Orchestrator::set_up() {
   scheme_ = make_scheme(interphase_ ? scene_.coupling.scheme : "dem_only", parts);
 }
 
+bool Orchestrator::answer_known() {
+  const double t = time_.seconds(state_.tick);
+  const double speed = Recorder::rms_speed(state_);
+  if (scene_.run.settle_speed > 0.0 && t >= scene_.run.settle_min_time && speed < scene_.run.settle_speed) {
+    state_.settled = true;
+    state_.stop.reason = "settled";
+    log::info("settled at t = ", t, " s: rms speed ", speed, " m/s < ", scene_.run.settle_speed,
+              " m/s (run.settle_speed)");
+    return true;
+  }
+  const auto& rule = scene_.run.stop_when;
+  if (!rule.enabled) return false;
+  std::string why;
+  for (const std::string& name : rule.series) {
+    const coupling::StopCheck c = coupling::check_known(state_.series.named(name), time_.coupling_interval(),
+                                                        stop_rule(scene_));
+    if (!c.known) return false;
+    why = why.empty() || why == c.why ? c.why : "precision";  // steady only when every series is
+  }
+  state_.stop = {why, true};
+  log::info("run.stop_when: ", why == "steady" ? "steady" : "known", " to ", rule.tolerance, " at t = ", t,
+            " s; stopping");
+  return true;
+}
+
 void Orchestrator::account_gas() {
   CouplingStats& s = state_.stats;
   s.iterations_sum += state_.gas.iterations;
@@ -87,27 +113,23 @@ int Orchestrator::run() {
     set_up();
     recorder_.record(state_, {});
     recorder_.write_frame(state_);
-    const bool may_settle = scene_.run.settle_speed > 0.0;
+    const bool may_stop = scene_.run.settle_speed > 0.0 || scene_.run.stop_when.enabled;
     while (state_.tick < end_tick_) {
       const Tick next = state_.tick + time_.ticks_per_coupling;
       // The spins go to bed.h5: ask for them when this step may be the last.
-      scheme_->step(next, next == end_tick_ || may_settle, state_);
+      scheme_->step(next, next == end_tick_ || may_stop, state_);
       if (interphase_) account_gas();
       state_.tick = next;
       ++state_.coupling_steps;
       recorder_.record(state_, interphase_ ? interphase_->last_force() : std::span<const Vec3>{});
-      const double speed = Recorder::rms_speed(state_);
-      state_.settled = may_settle && time_.seconds(state_.tick) >= scene_.run.settle_min_time &&
-                       speed < scene_.run.settle_speed;
-      if (state_.tick % ticks_per_frame_ == 0 || state_.tick == end_tick_ || state_.settled)
-        recorder_.write_frame(state_);
+      const bool done = answer_known();
+      if (state_.tick % ticks_per_frame_ == 0 || state_.tick == end_tick_ || done) recorder_.write_frame(state_);
       recorder_.progress(state_, false);
-      if (state_.settled) {
-        log::info("settled at t = ", time_.seconds(state_.tick), " s: rms speed ", speed, " m/s < ",
-                  scene_.run.settle_speed, " m/s (run.settle_speed)");
-        break;
-      }
+      if (done) break;
     }
+    if (scene_.run.stop_when.enabled && !state_.stop.precision_reached)
+      log::warn("run.stop_when: the tolerance ", scene_.run.stop_when.tolerance, " was not reached in ",
+                time_.seconds(state_.tick), " s (run.duration); summary.json gives the precision reached");
     recorder_.write_bed(state_);
     recorder_.progress(state_, true);
     links_->stop(state_.tick, "run complete");

@@ -34,6 +34,9 @@ class Orchestrator {
  private:
   /// Sends both Setups, takes the answers at tick 0 and builds the coupling for them.
   void set_up();
+  /// True when the run has its answer before run.duration: the bed has settled
+  /// (run.settle_speed) or every run.stop_when series is known; says why in state_.stop.
+  bool answer_known();
   /// Takes the pressure-solve statistics of the fields just received.
   void account_gas();
 

@@ -1,5 +1,6 @@
 #include "app/recorder.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "coupling/measure.hpp"
+#include "coupling/statistics.hpp"
 #include "plumbing/h5.hpp"
 
 namespace cgc::coupler {
@@ -84,6 +86,7 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
     s.series.rms_speed.push_back(rms_speed(s));
     s.series.pressure_gradient.push_back(g);
     s.series.time.push_back(time_.seconds(s.tick));
+    s.series.bed_height.push_back(p.bed_height);
   }
   for (long long id : scene_.output.track) {
     const auto i = static_cast<std::size_t>(id);
@@ -189,6 +192,10 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
     const std::vector<double> g = half(s.series.pressure_gradient);
     j["dpdy_mean"] = coupling::mean(g);
     j["dpdy_std"] = coupling::sample_std(g);
+    // The precision of that mean: batch means over the same samples (coupling/statistics.hpp).
+    const coupling::MeanEstimate ge = coupling::estimate_mean(g, time_.coupling_interval());
+    j["dpdy_sem"] = ge.standard_error;
+    j["dpdy_correlation_time"] = ge.correlation_time;
     j["bed_porosity"] = coupling::mean(half(s.series.porosity));
     // A lift-off indicator: a fixed bed is still, a fluidised one stirs.
     j["rms_speed_mean"] = coupling::mean(half(s.series.rms_speed));
@@ -201,6 +208,27 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
     j["particle_density"] = coupling::mean(s.density);
     j["bed_height_growth"] = p.bed_height - s.initial_bed_height;
     j["probes"] = {scene_.measure.probe_low, scene_.measure.probe_high};
+  }
+  if (scene_.run.stop_when.enabled) {
+    const auto& rule = scene_.run.stop_when;
+    Json& stop = j["stop"];
+    stop["reason"] = s.stop.reason;
+    stop["time"] = time_.seconds(s.tick);
+    stop["precision_reached"] = s.stop.precision_reached;
+    stop["tolerance"] = rule.tolerance;
+    for (const std::string& name : rule.series) {
+      const coupling::StopCheck c = coupling::check_known(s.series.named(name), time_.coupling_interval(),
+                                                          stop_rule(scene_));
+      const coupling::MeanEstimate& e = c.estimate;
+      stop["series"][name] = {{"known", c.known},
+                              {"mean", e.mean},
+                              {"standard_error", e.standard_error},
+                              {"relative_standard_error", e.mean != 0.0 ? e.standard_error / std::fabs(e.mean) : 0.0},
+                              {"transient_end_time", c.transient_end_time},
+                              {"correlation_time", e.correlation_time},
+                              {"effective_samples", e.effective_samples},
+                              {"samples", e.samples}};
+    }
   }
   if (fluid)  // where the cells of run.h5's fields lie
     j["grid"] = {

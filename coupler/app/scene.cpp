@@ -239,6 +239,26 @@ Scene read(SceneReader& r) {
   s.run.settle_min_time = r.number({"run.settle_min_time", 0.0, 0.0, 1e6, false, "s",
                                     "do not stop for settling before this time"});
 
+  Scene::Run::StopWhen& stop = s.run.stop_when;
+  stop.enabled = r.has("run.stop_when") || r.describing();
+  if (stop.enabled) {
+    stop.tolerance = r.number({"run.stop_when.tolerance", 0.01, 0.0, 1.0, true, "",
+                               "stop once every series' mean is known to this relative standard error, or changed "
+                               "by less over the window (a steady bed); run.duration is then the longest run"});
+    stop.min_time = r.number({"run.stop_when.min_time", 0.05, 0.0, 1e6, false, "s", "never stop before this time"});
+    stop.window = r.number({"run.stop_when.window", 0.1, 0.0, 1e6, true, "s",
+                            "the window of the steady test: its range, and its drift carried on to run.duration, "
+                            "against the tolerance"});
+    const std::vector<std::string> names{"bed_pressure_gradient", "bed_porosity", "bed_height", "rms_speed"};
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    const std::string doc = "the series that must be known (any of " + list + ")";
+    stop.series = r.texts({"run.stop_when.series", std::vector<std::string>{"bed_pressure_gradient"}, names, doc.c_str()});
+    stop.enabled = !r.describing();
+    if (stop.enabled && !s.needs_fluid())
+      throw InputError("run.stop_when", "the series it watches are the gas's and the bed's: give a fluid.model");
+  }
+
   s.measure.probe_low = r.number({"measure.probe_low", 0.02, -1e6, 1e6, false, "m",
                                   "height of the lower pressure probe of the bed pressure gradient"});
   s.measure.probe_high = r.number({"measure.probe_high", 0.12, -1e6, 1e6, false, "m",
@@ -287,6 +307,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& sets) 
     throw InputError("scene", "'" + path + "' is not valid YAML: " + e.what());
   }
   return read_scene(SceneReader::with_overrides(doc, sets));
+}
+
+coupling::StopRule stop_rule(const Scene& s) {
+  const Scene::Run::StopWhen& w = s.run.stop_when;
+  return {w.tolerance, w.min_time, w.window, s.run.duration};
 }
 
 std::vector<plumbing::Declaration> scene_declarations() {

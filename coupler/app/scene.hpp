@@ -10,6 +10,7 @@
 
 #include "core/ticks.hpp"
 #include "core/vec3.hpp"
+#include "coupling/statistics.hpp"
 #include "plumbing/scene_reader.hpp"
 
 namespace cgc::coupler {
@@ -95,6 +96,15 @@ struct Scene {
     double connect_timeout = 30.0;   ///< longest wait for services to say Hello [s]
     double settle_speed = 0.0;       ///< stop once the rms particle speed is below [m/s]; 0: never
     double settle_min_time = 0.0;    ///< ... but not before this time [s]
+    /// Stop once the named series are known to a relative tolerance (coupling/statistics.hpp);
+    /// run.duration is then the longest run.
+    struct StopWhen {
+      bool enabled = false;
+      std::vector<std::string> series{"bed_pressure_gradient"};
+      double tolerance = 0.01;       ///< relative standard error, or relative change over the window
+      double min_time = 0.05;        ///< never before [s]
+      double window = 0.1;           ///< of the steady test [s]
+    } stop_when;
   } run;
 
   struct Measure {
@@ -116,6 +126,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& sets =
 
 /// Reads and validates a parsed document (`origin` names it in messages).
 Scene read_scene(const YAML::Node& doc);
+
+/// The run.stop_when rule of `scene`, its horizon run.duration.
+coupling::StopRule stop_rule(const Scene& scene);
 
 /// Every scene key with its type, default, range, unit and meaning.
 std::vector<plumbing::Declaration> scene_declarations();

@@ -4,6 +4,7 @@
 // the coupler (scheme, coupling, recorder) read and update it; none keeps run state of its
 // own beyond caches rebuilt from it.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "app/services.hpp"
@@ -17,6 +18,22 @@ struct BedSeries {
   std::vector<double> pressure_gradient;  ///< between the probes [Pa/m]
   std::vector<double> porosity;           ///< of the slab between the probes [-]
   std::vector<double> rms_speed;          ///< [m/s]
+  std::vector<double> bed_height;         ///< [m]
+
+  /// The series of run.stop_when's name (`bed_pressure_gradient`, `bed_porosity`,
+  /// `bed_height`, `rms_speed`); the scene reader admits no other.
+  const std::vector<double>& named(const std::string& name) const {
+    if (name == "bed_porosity") return porosity;
+    if (name == "bed_height") return bed_height;
+    if (name == "rms_speed") return rms_speed;
+    return pressure_gradient;
+  }
+};
+
+/// Why the run ended (summary.json "stop").
+struct StopState {
+  std::string reason = "duration";  ///< duration | steady | precision | settled
+  bool precision_reached = false;   ///< every run.stop_when series known to its tolerance
 };
 
 /// Running statistics of the coupling itself (summary.json "coupling", "pressure_solve").
@@ -49,6 +66,7 @@ struct CouplerState {
   double initial_bed_height = 0.0;    ///< [m]
   bool settled = false;               ///< the run.settle_speed criterion was met
   BedSeries series;
+  StopState stop;
   CouplingStats stats;
   CouplerCosts costs;
 };

@@ -20,11 +20,12 @@ double ergun(double v0, double eps) {
 }
 
 /// Runs bed_6mm from the settled bed in `dir`; returns summary.json.
-std::string run_bed(const std::string& dir, const std::string& name, double v0, double duration) {
+std::string run_bed(const std::string& dir, const std::string& name, double v0, double duration,
+                    const std::string& more = "") {
   const std::string out = dir + "/" + name;
   const Finished f = run_command(run_script() + " " + scene_path("bed_6mm.yaml") + " --out " + out +
                                      " --set particles.file=" + dir + "/settle/bed.h5 --set gas.inflow_velocity=" +
-                                     std::to_string(v0) + " --set run.duration=" + std::to_string(duration),
+                                     std::to_string(v0) + " --set run.duration=" + std::to_string(duration) + more,
                                  900);
   EXPECT_EQ(f.status, 0) << f.output;
   return read_file(out + "/summary.json");
@@ -71,6 +72,29 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
       EXPECT_LT(share, 1.0) << part;
       EXPECT_NEAR(json_number(s, part, "per_step_ms") * steps / 1e3, share * wall, 1e-9 * wall) << part;
     }
+  }
+  {
+    SCOPED_TRACE("below lift-off, stopped once the gradient is known");
+    // run.stop_when with a 0.1% tolerance: the fixed bed's gradient is steady once the gas
+    // has started up (a few relaxation times of ~3e-4 s) and the bed has stopped creeping,
+    // so the run stops once a whole window (0.1 s) after the transient is flat, well before
+    // its 0.3 s, with the gradient of the full-length run within 0.5% (the bound of the issue).
+    const std::string full = run_bed(dir, "low_full", 0.8, 0.3);
+    const std::string early = run_bed(dir, "low_stop", 0.8, 0.3, " --set 'run.stop_when={tolerance: 1.0e-3}'");
+    const double t_stop = json_number(early, "sim_seconds");
+    RecordProperty("stop_when_seconds", std::to_string(t_stop));
+    EXPECT_LT(t_stop, 0.2) << early;
+    EXPECT_GE(t_stop, 0.1) << early;
+    EXPECT_NE(early.find("\"precision_reached\": true"), std::string::npos) << early;
+    EXPECT_NEAR(json_number(early, "mean", "bed_pressure_gradient") / json_number(full, "dpdy_mean"), 1.0, 0.005)
+        << early;
+    // A tolerance it cannot reach: the run goes to its end and says so, with status ok.
+    const std::string never = run_bed(dir, "low_never", 0.8, 0.06,
+                                      " --set 'run.stop_when={tolerance: 1.0e-12, window: 0.001}'");
+    EXPECT_NE(never.find("\"status\": \"ok\""), std::string::npos) << never;
+    EXPECT_NE(never.find("\"precision_reached\": false"), std::string::npos) << never;
+    EXPECT_NE(never.find("\"reason\": \"duration\""), std::string::npos) << never;
+    EXPECT_NEAR(json_number(never, "sim_seconds"), 0.06, 1e-9) << never;
   }
   {
     SCOPED_TRACE("above lift-off");
