@@ -25,8 +25,8 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!s.has_dem()) throw RunError("Setup for dem_service carries no DemSetup");
   const wire::DemSetup& d = s.dem();
   if (d.threads() > 0) omp_set_num_threads(d.threads());
-  for (const auto& [key, value] : d.options())
-    throw InputError("dem.options." + key, "dem_service takes no such option");
+  if (!d.options().empty())
+    throw InputError("dem.options." + d.options().begin()->first, "dem_service takes no such option");
 
   dem::Params p;
   p.gravity = plumbing::from_wire(d.gravity());

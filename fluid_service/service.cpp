@@ -29,8 +29,9 @@ void FluidService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!(f.tick_seconds() > 0.0)) throw RunError("FluidSetup.tick_seconds must be > 0");
   tick_seconds_ = f.tick_seconds();
   // No model of this service takes free-form options (each has its typed message).
-  for (const auto& [key, value] : f.options())
-    throw InputError("fluid.options." + key, "fluid_service's model '" + f.model() + "' takes no such option");
+  if (!f.options().empty())
+    throw InputError("fluid.options." + f.options().begin()->first,
+                     "fluid_service's model '" + f.model() + "' takes no such option");
 
   setup_.grid = Grid{f.nx(), f.ny(), f.nz(), plumbing::from_wire(f.box_lo()), plumbing::from_wire(f.box_hi())};
   setup_.gas = {f.gas_density(), f.gas_viscosity()};

@@ -15,9 +15,11 @@ class InputError : public std::runtime_error {
   /// `field` is the dotted scene path (e.g. "gas.density"); `what` says what is allowed.
   InputError(std::string field, const std::string& what);
   const std::string& field() const { return field_; }
+  /// What is wrong, without the field (what() is "field: message").
+  const std::string& message() const { return message_; }
 
  private:
-  std::string field_;
+  std::string field_, message_;
 };
 
 /// A run that cannot go on: a service vanished, a solver diverged, an invariant broke.

@@ -192,7 +192,10 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     log::error(ex.what());
     if (socket) {
       try {
-        send_error(*socket, handler.role(), ex.what(), bad ? bad->field() : "");
+        if (bad)
+          send_error(*socket, handler.role(), bad->message(), bad->field());
+        else
+          send_error(*socket, handler.role(), ex.what());
       } catch (...) {
       }
     }

@@ -34,8 +34,10 @@ std::vector<std::string> offered(const wire::Hello& hello, const std::string& pr
 
 /// One service as the coupler knows it.
 struct Peer {
-  explicit Peer(std::string routing_id) : name(std::move(routing_id)) {}
+  explicit Peer(std::string routing_id)
+      : name(std::move(routing_id)), who(name == "dem" ? "dem_service" : "fluid_service") {}
   std::string name;  ///< routing id: "dem" or "fluid"
+  std::string who;   ///< how messages name it (describe())
   bool needed = false;
   bool connected = false;
   wire::Hello hello;
@@ -62,13 +64,8 @@ struct Links::Impl {
                          "' connected; only dem and fluid may");
   }
 
-  std::string describe(const Peer& p) const {
-    std::string s = p.name == "dem" ? "dem_service" : "fluid_service";
-    if (p.connected && !p.hello.program().empty())
-      s += " (" + p.hello.program() + ", pid " + std::to_string(p.hello.pid()) + " on " +
-           p.hello.host() + ")";
-    return s;
-  }
+  /// How messages name `p`: its program, pid and host once it has said Hello.
+  const std::string& describe(const Peer& p) const { return p.who; }
 
   /// A tick as simulated time, for messages.
   std::string when(Tick t) const {
@@ -90,12 +87,7 @@ struct Links::Impl {
 
   /// An Error from a service: bad input when it names a scene key (exit 2), else a failure.
   [[noreturn]] void failed(const Peer& p, const wire::Error& e) {
-    if (!e.field().empty()) {  // its message starts with the field, as InputError writes it
-      const std::string prefix = e.field() + ": ";
-      const std::string what =
-          e.message().rfind(prefix, 0) == 0 ? e.message().substr(prefix.size()) : e.message();
-      throw InputError(e.field(), what + " (refused by " + describe(p) + ")");
-    }
+    if (!e.field().empty()) throw InputError(e.field(), e.message() + " (refused by " + describe(p) + ")");
     throw ServiceFailure(describe(p) + " failed: " + e.message());
   }
 
@@ -196,6 +188,8 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
     if (p.connected) refuse("a second " + m.describe(p) + " connected");
     p.connected = true;
     p.hello = h;
+    if (!h.program().empty())
+      p.who += " (" + h.program() + ", pid " + std::to_string(h.pid()) + " on " + h.host() + ")";
     log::info(m.describe(p), " connected");
   }
   // The scene's models against what the services offer.

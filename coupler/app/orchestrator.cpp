@@ -74,7 +74,6 @@ bool Orchestrator::answer_known() {
   const double t = time_.seconds(state_.tick);
   const double speed = Recorder::rms_speed(state_);
   if (scene_.run.settle_speed > 0.0 && t >= scene_.run.settle_min_time && speed < scene_.run.settle_speed) {
-    state_.settled = true;
     state_.stop.reason = "settled";
     log::info("settled at t = ", t, " s: rms speed ", speed, " m/s < ", scene_.run.settle_speed,
               " m/s (run.settle_speed)");

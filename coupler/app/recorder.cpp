@@ -168,7 +168,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
   j["mean_contacts"] = p.mean_contacts;
   j["max_overlap_ratio"] = p.max_overlap_ratio;
   j["rms_speed"] = rms_speed(s);
-  if (scene_.run.settle_speed > 0.0) j["settled"] = s.settled;
+  if (scene_.run.settle_speed > 0.0) j["settled"] = s.stop.reason == "settled";
   if (fluid) {
     j["coupling"] = {{"porosity_scheme", r.porosity_scheme},
                      {"porosity_floor_hits", r.floor_hits},

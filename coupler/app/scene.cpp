@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "app/scheme.hpp"
+#include "app/state.hpp"
 #include "core/error.hpp"
 #include "core/lattice.hpp"
 #include "coupling/drag.hpp"
@@ -240,8 +241,7 @@ Scene read(SceneReader& r) {
                                     "do not stop for settling before this time"});
 
   Scene::Run::StopWhen& stop = s.run.stop_when;
-  stop.enabled = r.has("run.stop_when") || r.describing();
-  if (stop.enabled) {
+  if (r.has("run.stop_when") || r.describing()) {
     stop.tolerance = r.number({"run.stop_when.tolerance", 0.01, 0.0, 1.0, true, "",
                                "stop once every series' mean is known to this relative standard error, or changed "
                                "by less over the window (a steady bed); run.duration is then the longest run"});
@@ -249,11 +249,8 @@ Scene read(SceneReader& r) {
     stop.window = r.number({"run.stop_when.window", 0.1, 0.0, 1e6, true, "s",
                             "the window of the steady test: its range, and its drift carried on to run.duration, "
                             "against the tolerance"});
-    const std::vector<std::string> names{"bed_pressure_gradient", "bed_porosity", "bed_height", "rms_speed"};
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    const std::string doc = "the series that must be known (any of " + list + ")";
-    stop.series = r.texts({"run.stop_when.series", std::vector<std::string>{"bed_pressure_gradient"}, names, doc.c_str()});
+    stop.series = r.texts({"run.stop_when.series", std::vector<std::string>{"bed_pressure_gradient"},
+                           BedSeries::names(), "the series that must be known"});
     stop.enabled = !r.describing();
     if (stop.enabled && !s.needs_fluid())
       throw InputError("run.stop_when", "the series it watches are the gas's and the bed's: give a fluid.model");

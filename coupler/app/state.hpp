@@ -20,8 +20,11 @@ struct BedSeries {
   std::vector<double> rms_speed;          ///< [m/s]
   std::vector<double> bed_height;         ///< [m]
 
-  /// The series of run.stop_when's name (`bed_pressure_gradient`, `bed_porosity`,
-  /// `bed_height`, `rms_speed`); the scene reader admits no other.
+  /// The names run.stop_when may watch, the order of named().
+  static std::vector<std::string> names() {
+    return {"bed_pressure_gradient", "bed_porosity", "bed_height", "rms_speed"};
+  }
+  /// The series called `name`, one of names() (the scene reader admits no other).
   const std::vector<double>& named(const std::string& name) const {
     if (name == "bed_porosity") return porosity;
     if (name == "bed_height") return bed_height;
@@ -64,7 +67,6 @@ struct CouplerState {
   std::vector<double> volume;         ///< simulated volume by particle [m^3]
   double total_mass = 0.0;            ///< [kg]
   double initial_bed_height = 0.0;    ///< [m]
-  bool settled = false;               ///< the run.settle_speed criterion was met
   BedSeries series;
   StopState stop;
   CouplingStats stats;

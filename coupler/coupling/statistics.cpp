@@ -5,20 +5,19 @@
 #include <limits>
 #include <vector>
 
+#include "coupling/measure.hpp"
+
 namespace cgc::coupling {
 namespace {
 
 constexpr std::size_t kMserBatch = 5;
 constexpr std::size_t kMinBatches = 20;
 
-/// Population variance and mean of x.
-std::pair<double, double> mean_var(std::span<const double> x) {
-  double sum = 0.0;
-  for (double v : x) sum += v;
-  const double mean = sum / static_cast<double>(x.size());
+/// Population variance of x about its mean `m`.
+double variance(std::span<const double> x, double m) {
   double s2 = 0.0;
-  for (double v : x) s2 += (v - mean) * (v - mean);
-  return {mean, s2 / static_cast<double>(x.size())};
+  for (double v : x) s2 += (v - m) * (v - m);
+  return s2 / static_cast<double>(x.size());
 }
 
 }  // namespace
@@ -56,8 +55,8 @@ MeanEstimate estimate_mean(std::span<const double> x, double dt) {
   MeanEstimate e;
   e.samples = x.size();
   if (x.empty()) return e;
-  const auto [mean, var] = mean_var(x);
-  e.mean = mean;
+  e.mean = coupling::mean(x);
+  const double var = variance(x, e.mean);
   if (x.size() < 4) {
     e.standard_error = std::numeric_limits<double>::infinity();
     return e;
@@ -70,7 +69,7 @@ MeanEstimate estimate_mean(std::span<const double> x, double dt) {
     for (std::size_t k = 0; k < m; ++k) s += x[j * m + k];
     means[j] = s / static_cast<double>(m);
   }
-  const auto [bm, bvar] = mean_var(means);
+  const double bvar = variance(means, coupling::mean(means));
   const double bvar_sample = bvar * static_cast<double>(b) / static_cast<double>(b - 1);
   e.standard_error = std::sqrt(bvar_sample / static_cast<double>(b));
   e.inefficiency = var > 0.0 ? std::max(1.0, static_cast<double>(m) * bvar_sample / var) : 1.0;
