@@ -104,6 +104,16 @@ ContactLawEntry validate(const Params& p, const std::vector<Particle>& particles
       bad("dem.walls", m.str(), p.walls.hi[a] - p.walls.lo[a]);
     }
   if (!(p.dt > 0.0) || !std::isfinite(p.dt)) bad("dem.time_step", "must be > 0 s", p.dt);
+  if (p.sleep.enabled) {
+    const Sleep& z = p.sleep;
+    if (!(z.speed >= 0.0) || !std::isfinite(z.speed)) bad("run.skip.sleep_speed", "must be >= 0 m/s", z.speed);
+    if (!(z.force >= 0.0) || !std::isfinite(z.force)) bad("run.skip.sleep_force", "must be >= 0", z.force);
+    if (!(z.time >= 0.0) || !std::isfinite(z.time)) bad("run.skip.sleep_time", "must be >= 0 s", z.time);
+    if (!(z.wake_force >= 0.0) || !std::isfinite(z.wake_force))
+      bad("run.skip.wake_force", "must be >= 0", z.wake_force);
+    if (!(dot(p.gravity, p.gravity) > 0.0))
+      bad("run.skip.sleep", "sleeping measures forces against the weight: it needs gravity", 0.0);
+  }
   if (!particles.empty()) {
     const double bound = law.stable_time_step(p.contact, particles);
     if (p.dt > bound) {
@@ -142,6 +152,23 @@ struct SolverState {
   std::vector<double> r, m, inv_m, inv_i, beta;  // [m], [kg], [1/kg], [1/(kg m^2)], [kg/s]
   std::vector<WallSprings> xi_wall;  // [m]
 
+  // Sleeping particles (Params::sleep), per slot; see the Sleep section below.
+  Sleep sleep;
+  std::uint32_t sleep_window = 0;      // steps a particle must stay quiescent
+  Tick check_every = 1;                // steps between two looks for islands to put to sleep
+  Tick since_check = 0;
+  double speed2 = 0.0, accel2 = 0.0;   // squared limits: speed [m^2/s^2], net acceleration
+  double g2 = 0.0;                     // |g|^2 [m^2/s^4]
+  std::vector<std::uint8_t> asleep;    // 1: asleep
+  std::vector<std::uint32_t> quiet;    // consecutive quiescent steps, up to sleep_window
+  std::vector<std::uint32_t> island;   // of a sleeping particle: the lowest id in its island
+  std::vector<Vec3> f_rest;            // external force at rest when it fell asleep [N]
+  std::vector<std::uint8_t> wake_flag;  // by island label (a particle id): wake it
+  std::vector<std::uint32_t> uf;       // union-find parents (fall_asleep's scratch)
+  std::size_t n_asleep = 0;
+  SleepStats sleep_stats;
+  std::uint64_t revision = 0;
+
   // Per listed pair.
   PairList pairs;
   std::vector<Vec3> xi;     // tangential spring, i relative to j [m]
@@ -149,6 +176,15 @@ struct SolverState {
   std::vector<Vec3> ptj;    // torque on j [N m]
 
   double kick_drift();
+  // Sleeping (the Sleep section below).
+  Vec3 rest_force(std::size_t i) const {
+    return drag ? f_ext[i] + beta[i] * u[i] : f_ext[i];
+  }
+  void wake_on_forces();
+  void wake_touched();
+  void wake_flagged();
+  void fall_asleep();
+  void after_step();
   // Overlap of pair p [m] (<= 0: apart).
   double overlap(std::size_t p) const {
     const Vec3 d = x[pairs.first[p]] - x[pairs.second[p]];
@@ -191,10 +227,30 @@ class EngineFor final : public LawEngine {
 
   void advance(Tick steps) override {
     const double trigger = 0.25 * skin * skin;  // (skin / 2)^2
+    if (!sleep.enabled) {
+      if (steps > 0) ++revision;
+      for (Tick k = 0; k < steps; ++k) {
+        if (kick_drift() > trigger) rebuild();
+        pair_forces(dt);
+        sum_forces(dt, true);
+      }
+      return;
+    }
+    wake_on_forces();
+    const std::size_t n = x.size();
     for (Tick k = 0; k < steps; ++k) {
+      if (n_asleep == n && n > 0) {
+        // Nothing moves: every particle is held, the walls are fixed, and only a change of
+        // the external forces (checked above, once per call) can wake an island.
+        sleep_stats.particle_steps_slept += n;
+        ++sleep_stats.steps_all_asleep;
+        continue;
+      }
       if (kick_drift() > trigger) rebuild();
+      if (n_asleep > 0) wake_touched();
       pair_forces(dt);
       sum_forces(dt, true);
+      after_step();
     }
   }
 
@@ -219,7 +275,8 @@ void EngineFor<Law>::rebuild() {
   std::vector<std::uint32_t> new_slot(n);
   for (std::size_t k = 0; k < n; ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
 
-  // fc and tc are not permuted: a rebuild is always followed by a force evaluation.
+  // fc and tc are not permuted when every particle is awake: a rebuild is always followed
+  // by a force evaluation. A sleeping particle keeps its forces.
   // Carry the springs of the old pairs, keyed by the lower new slot (oriented from it).
   std::vector<std::uint32_t> carry_start(n + 1, 0);
   const std::size_t old_pairs = pairs.size();
@@ -259,13 +316,30 @@ void EngineFor<Law>::rebuild() {
     permute(u, order, nt);
     permute(beta, order, nt);
   }
+  if (sleep.enabled) {
+    permute(quiet, order, nt);
+    if (n_asleep > 0) {
+      permute(asleep, order, nt);
+      permute(island, order, nt);
+      permute(f_rest, order, nt);
+      permute(fc, order, nt);
+      permute(tc, order, nt);
+    }
+  }
   for (std::size_t k = 0; k < n; ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
 
   build_pairs(grid, x, r, skin, nt, pairs);
   const std::size_t np = pairs.size();
   xi.assign(np, Vec3{});
-  pf.resize(np);
-  ptj.resize(np);
+  if (n_asleep > 0) {
+    // A sleeping first particle's pairs are not evaluated: those with an awake partner are
+    // apart (else it would have woken), so their force is zero.
+    pf.assign(np, Vec3{});
+    ptj.assign(np, Vec3{});
+  } else {
+    pf.resize(np);
+    ptj.resize(np);
+  }
   pc.resize(np);
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t p = 0; p < np; ++p) {
@@ -286,8 +360,10 @@ void EngineFor<Law>::pair_forces(double dt_hist) {
   const std::size_t n = x.size();
   const std::uint32_t* row = pairs.row_start.data();
   const std::uint32_t* second = pairs.second.data();
+  const bool any_asleep = n_asleep > 0;
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    if (any_asleep && asleep[i]) continue;  // its pairs and forces are kept
     const Vec3 x_i = x[i];
     const double ri = r[i];
     // Pass 1, branch-free: which of i's listed pairs touch (most rows hold < 16; longer
@@ -341,8 +417,11 @@ template <typename Law>
 void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
   const std::size_t n = x.size();
   const double h = 0.5 * dt;
+  const bool any_asleep = n_asleep > 0;
+  const bool watch = kick && sleep.enabled;
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    if (any_asleep && asleep[i]) continue;
     Vec3 f = fc[i], t = tc[i];  // i's own pairs (pair_forces)
     for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
       const std::uint32_t p = pairs.rev_pair[k];
@@ -362,6 +441,13 @@ void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
       v[i] += h * a;
     }
     w[i] += (h * inv_i[i]) * t;
+    if (watch) {
+      // Quiescent: slow, and the net force small against the weight (Sleep).
+      const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
+      const bool still = dot(v[i], v[i]) < speed2 && dot(w[i], w[i]) * (r[i] * r[i]) < speed2 &&
+                         dot(a_net, a_net) < accel2;
+      quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
+    }
   }
 }
 
@@ -389,8 +475,10 @@ double SolverState::kick_drift() {
   const std::size_t n = x.size();
   const double h = 0.5 * dt;
   double moved2 = 0.0;
+  const bool any_asleep = n_asleep > 0;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
   for (std::size_t i = 0; i < n; ++i) {
+    if (any_asleep && asleep[i]) continue;  // held at rest
     Vec3 a = (fc[i] + f_ext[i]) * inv_m[i] + g;
     if (drag) a += (beta[i] * inv_m[i]) * (u[i] - v[i]);
     v[i] += h * a;
@@ -402,6 +490,119 @@ double SolverState::kick_drift() {
     moved2 = std::max(moved2, dot(d, d));
   }
   return moved2;
+}
+
+// Sleeping. An island is a connected group of the graph whose edges are the touching
+// pairs (walls do not link). Every pair that touches joins two awake or two sleeping
+// particles: wake_touched() runs after each drift, before the forces, and wakes the whole
+// island of a sleeping particle that an awake one touches, so no awake particle ever feels
+// a frozen neighbour. Labels are particle ids (stable across rebuilds); every pass fixes
+// its order, so sleeping is as independent of the thread count as the rest.
+
+void SolverState::wake_on_forces() {
+  if (n_asleep == 0) return;
+  const std::size_t n = x.size();
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!asleep[i]) continue;
+    const Vec3 d = rest_force(i) - f_rest[i];
+    const double limit = sleep.wake_force * m[i];
+    if (dot(d, d) > limit * limit * g2) {
+      wake_flag[island[i]] = 1;
+      any = true;
+    }
+  }
+  if (any) wake_flagged();
+}
+
+void SolverState::wake_touched() {
+  const std::size_t n = x.size();
+  int any = 0;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(| : any)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (asleep[i]) continue;
+    auto look = [&](std::uint32_t j) {
+      if (!asleep[j]) return;
+      const Vec3 d = x[i] - x[j];
+      const double rs = r[i] + r[j];
+      if (dot(d, d) < rs * rs) {
+#pragma omp atomic write
+        wake_flag[island[j]] = 1;
+        any = 1;
+      }
+    };
+    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) look(pairs.second[p]);
+    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
+      look(pairs.first[pairs.rev_pair[k]]);
+  }
+  if (any) wake_flagged();
+}
+
+void SolverState::wake_flagged() {
+  const std::size_t n = x.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!asleep[i] || !wake_flag[island[i]]) continue;
+    if (wake_flag[island[i]] == 1) ++sleep_stats.islands_woken;
+    wake_flag[island[i]] = 2;
+    asleep[i] = 0;
+    quiet[i] = 0;
+    --n_asleep;
+  }
+  for (std::size_t i = 0; i < n; ++i) wake_flag[i] = 0;
+  ++revision;
+}
+
+void SolverState::fall_asleep() {
+  const std::size_t n = x.size();
+  bool any = false;
+  for (std::size_t i = 0; i < n && !any; ++i) any = !asleep[i] && quiet[i] >= sleep_window;
+  if (!any) return;
+  // Islands of the awake particles: union-find, each root the lowest slot of its island.
+  uf.resize(n);
+  for (std::size_t i = 0; i < n; ++i) uf[i] = static_cast<std::uint32_t>(i);
+  auto find = [&](std::uint32_t a) {
+    while (uf[a] != a) a = uf[a] = uf[uf[a]];
+    return a;
+  };
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::uint32_t i = pairs.first[p], j = pairs.second[p];
+    if (asleep[i] || asleep[j] || !touching(p)) continue;
+    const std::uint32_t a = find(i), b = find(j);
+    if (a != b) uf[std::max(a, b)] = std::min(a, b);
+  }
+  // An island sleeps when all its members are quiescent; its label is its lowest id.
+  // (wake_flag is all zero here and serves as the per-root "not quiet" mark; island[] of
+  // awake particles as the per-root lowest id.)
+  for (std::size_t i = 0; i < n; ++i)
+    if (!asleep[i]) island[i] = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (asleep[i]) continue;
+    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    if (quiet[i] < sleep_window) wake_flag[root] = 1;
+    island[root] = std::min(island[root], id[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (asleep[i]) continue;
+    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    if (wake_flag[root]) continue;
+    if (root == i) ++sleep_stats.islands_slept;
+    island[i] = island[root];
+    asleep[i] = 1;
+    ++n_asleep;
+    v[i] = w[i] = vp[i] = wp[i] = Vec3{};
+    f_rest[i] = rest_force(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) wake_flag[i] = 0;
+  ++revision;
+}
+
+void SolverState::after_step() {
+  if (n_asleep < x.size()) ++revision;
+  sleep_stats.particle_steps_slept += n_asleep;
+  if (++since_check >= check_every) {
+    since_check = 0;
+    fall_asleep();
+  }
 }
 
 namespace {
@@ -469,6 +670,20 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
   }
   s.vp = s.v;
   s.wp = s.w;
+  if (params_.sleep.enabled) {
+    const Sleep& z = params_.sleep;
+    s.sleep = z;
+    s.g2 = dot(s.g, s.g);
+    s.speed2 = z.speed * z.speed;
+    s.accel2 = z.force * z.force * s.g2;
+    s.sleep_window = static_cast<std::uint32_t>(std::max(1.0, std::ceil(z.time / s.dt)));
+    s.check_every = std::max<Tick>(1, s.sleep_window / 4);
+    s.asleep.assign(n, 0);
+    s.quiet.assign(n, 0);
+    s.island.assign(n, 0);
+    s.f_rest.assign(n, Vec3{});
+    s.wake_flag.assign(n, 0);
+  }
   s.start();
 }
 
@@ -536,6 +751,38 @@ std::vector<double> Solver::masses() const {
 }
 std::size_t Solver::neighbour_builds() const {
   return impl_->engine->builds;
+}
+
+SleepStats Solver::sleep_stats() const {
+  SleepStats out = impl_->engine->sleep_stats;
+  out.asleep = impl_->engine->n_asleep;
+  return out;
+}
+
+std::vector<bool> Solver::asleep() const {
+  const LawEngine& s = *impl_->engine;
+  std::vector<bool> out(n_, false);
+  for (std::size_t k = 0; k < s.asleep.size(); ++k) out[s.id[k]] = s.asleep[k] != 0;
+  return out;
+}
+
+std::uint64_t Solver::revision() const { return impl_->engine->revision; }
+
+std::vector<Vec3> Solver::contact_forces() const {
+  return by_id(impl_->engine->fc, impl_->engine->id);
+}
+
+std::vector<Solver::Spring> Solver::springs() const {
+  const LawEngine& s = *impl_->engine;
+  std::vector<Spring> out;
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) {
+    if (!s.touching(p)) continue;
+    const std::uint32_t a = s.id[s.pairs.first[p]], b = s.id[s.pairs.second[p]];
+    out.push_back(a < b ? Spring{a, b, s.xi[p]} : Spring{b, a, -s.xi[p]});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Spring& l, const Spring& q) { return l.i != q.i ? l.i < q.i : l.j < q.j; });
+  return out;
 }
 
 std::vector<int> Solver::contact_counts() const {

@@ -11,6 +11,7 @@
 // until the next call) and advance(steps); read the state and diagnostics in between.
 // Results are bit-identical whatever the OpenMP thread count.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,36 @@ struct Walls {
   bool enabled[6] = {true, true, true, true, true, true};  ///< x-, x+, y-, y+, z-, z+
 };
 
+/// Sleeping particles (run.skip.sleep*): a connected group of particles (an island of the
+/// contact graph, walls not linking) whose every member has stayed quiescent for `time`
+/// is put to sleep: held at rest, not integrated, its contact forces and tangential springs
+/// kept as they were. It wakes, as a whole, when an awake particle touches one of its
+/// members, or when the external force on a member at rest (set_external_forces plus the
+/// linearised drag's beta u) moves from the one it fell asleep under by more than
+/// `wake_force` times the member's weight. Needs gravity (the weight sets the force scale).
+struct Sleep {
+  bool enabled = false;      ///< run.skip.sleep
+  /// Quiescent: speed |v| and rim speed |w| r below this [m/s] (run.skip.sleep_speed) ...
+  double speed = 1.0e-3;
+  /// ... and the net force (contacts, walls, gravity, external) below this fraction of the
+  /// particle's weight m |g| [-] (run.skip.sleep_force) ...
+  double force = 0.02;
+  /// ... at every step for this long [s] (run.skip.sleep_time).
+  double time = 5.0e-3;
+  /// A sleeping particle's external force may drift this fraction of its weight [-] before
+  /// its island wakes (run.skip.wake_force).
+  double wake_force = 0.01;
+};
+
+/// What sleeping saved so far (Solver::sleep_stats).
+struct SleepStats {
+  std::size_t asleep = 0;                ///< particles asleep now
+  std::uint64_t particle_steps_slept = 0;  ///< particle-steps not integrated
+  std::uint64_t islands_slept = 0;       ///< islands put to sleep
+  std::uint64_t islands_woken = 0;       ///< islands woken
+  std::uint64_t steps_all_asleep = 0;    ///< steps in which no particle moved
+};
+
 /// Everything the solver needs besides the particles.
 struct Params {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< [m/s^2]
@@ -64,6 +95,7 @@ struct Params {
   bool rotation = true;
   /// OpenMP threads; 0 uses the OpenMP default (omp_set_num_threads) (dem.threads).
   int threads = 0;
+  Sleep sleep;  ///< sleeping particles; off by default
 };
 
 /// One particle as given at set-up (or read back from a saved bed).
@@ -180,6 +212,23 @@ class Solver {
   Diagnostics diagnostics() const;
   /// Neighbour-list builds so far (the first one included); for benchmarks and tests.
   std::size_t neighbour_builds() const;
+
+  /// Sleeping particles: counters (Params::sleep).
+  SleepStats sleep_stats() const;
+  /// Whether each particle (by id) is asleep.
+  std::vector<bool> asleep() const;
+  /// Changes whenever a particle may have moved or changed speed: equal values mean equal
+  /// positions, velocities and contact forces (the state of a bed asleep throughout).
+  std::uint64_t revision() const;
+  /// Contact and wall force on each particle (by id) of the last step [N].
+  std::vector<Vec3> contact_forces() const;
+  /// The tangential spring of every touching pair, keyed by the ids (lower first; the spring
+  /// of the lower id relative to the higher) [m], sorted by key.
+  struct Spring {
+    std::uint32_t i = 0, j = 0;
+    Vec3 xi;
+  };
+  std::vector<Spring> springs() const;
 
  private:
   struct Impl;

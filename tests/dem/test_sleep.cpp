@@ -1,0 +1,256 @@
+// Sleeping particles (Params::sleep): a settled bed falls asleep and costs nothing while
+// it sleeps; its forces and springs are held bit for bit; a force jump or a touch wakes
+// exactly the islands concerned; the bookkeeping changes nothing while nothing sleeps;
+// and sleeping stays independent of the thread count.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "core/lattice.hpp"
+#include "dem/solver.hpp"
+#include "dem_test_util.hpp"
+
+namespace cgc::dem {
+namespace {
+
+using test::kG;
+using test::particle;
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+std::size_t count_asleep(const Solver& s) {
+  std::size_t n = 0;
+  for (bool b : s.asleep()) n += b ? 1 : 0;
+  return n;
+}
+
+// A bed of `count` 6 mm grains (PAPER.md Table 1) poured bottom-up into a 5 x 5 cm box.
+struct Pour {
+  Params params;
+  std::vector<Particle> particles;
+};
+
+Pour pour(std::size_t count, double width = 0.05) {
+  Pour b;
+  LatticeSpec lattice;
+  lattice.hi = {width, 0.3, width};
+  lattice.spacing = 6.3e-3;
+  lattice.jitter = 1e-4;
+  lattice.seed = 5;
+  lattice.count = count;
+  lattice.fill = LatticeFill::kBottomUp;
+  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
+  b.params.walls.lo = {0, 0, 0};
+  b.params.walls.hi = lattice.hi;
+  b.params.dt = default_time_step(b.params, b.particles);
+  b.params.sleep.enabled = true;
+  return b;
+}
+
+// Advances in chunks of `chunk` steps until every particle sleeps; returns the steps taken
+// (or `limit` if that never happens).
+Tick until_asleep(Solver& s, Tick chunk, Tick limit) {
+  Tick done = 0;
+  while (done < limit && count_asleep(s) < s.size()) {
+    s.advance(chunk);
+    done += chunk;
+  }
+  return done;
+}
+
+TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
+  const Pour b = pour(400);
+  Solver s(b.params, b.particles);
+  // The bed falls 2 cm at most and settles in about 0.3 s (measured); 1 s is the limit.
+  const Tick limit = static_cast<Tick>(1.0 / b.params.dt);
+  const Tick taken = until_asleep(s, 100, limit);
+  ASSERT_LT(taken, limit) << count_asleep(s) << " of " << s.size() << " asleep";
+  const SleepStats st = s.sleep_stats();
+  EXPECT_EQ(st.asleep, s.size());
+  EXPECT_GE(st.islands_slept, 1u);
+
+  // Asleep, the bed is held: positions, forces and springs do not change by one bit over
+  // 2,000 more steps, and those steps are counted as slept.
+  const std::vector<Vec3> x0 = s.positions(), f0 = s.contact_forces();
+  const std::vector<Solver::Spring> xi0 = s.springs();
+  const std::uint64_t rev0 = s.revision();
+  ASSERT_GT(xi0.size(), s.size());  // a packed bed: more touching pairs than grains
+  s.advance(2000);
+  EXPECT_TRUE(same_bits(x0, s.positions()));
+  EXPECT_TRUE(same_bits(f0, s.contact_forces()));
+  const std::vector<Solver::Spring> xi1 = s.springs();
+  ASSERT_EQ(xi0.size(), xi1.size());
+  EXPECT_EQ(std::memcmp(xi0.data(), xi1.data(), xi0.size() * sizeof(Solver::Spring)), 0);
+  EXPECT_EQ(s.revision(), rev0);
+  EXPECT_EQ(s.sleep_stats().steps_all_asleep - st.steps_all_asleep, 2000u);
+  EXPECT_EQ(s.sleep_stats().particle_steps_slept - st.particle_steps_slept, 2000u * s.size());
+  for (const Vec3& v : s.velocities()) ASSERT_EQ(norm(v), 0.0);
+
+  // The bed at rest is in equilibrium: the contact forces carry its weight. Sum of the
+  // vertical contact forces = total weight within the sleep criterion (2 % of each weight).
+  double fy = 0.0, weight = 0.0;
+  const std::vector<double> m = s.masses();
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    fy += f0[i].y;
+    weight += m[i] * kG;
+  }
+  EXPECT_NEAR(fy, weight, 0.02 * weight);
+}
+
+TEST(Sleep, AnUpwardForceAboveTheWeightWakesTheBedAtOnce) {
+  const Pour b = pour(400);
+  Solver s(b.params, b.particles);
+  ASSERT_LT(until_asleep(s, 100, static_cast<Tick>(1.0 / b.params.dt)),
+            static_cast<Tick>(1.0 / b.params.dt));
+  // A force below the wake tolerance (0.5 % of the weight, the tolerance 1 %) is taken
+  // asleep; 1.5 weights up (a gas above lift-off) wakes every island in the next step.
+  const std::vector<double> m = s.masses();
+  std::vector<Vec3> f(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) f[i] = {0.0, 0.005 * m[i] * kG, 0.0};
+  s.set_external_forces(f);
+  s.advance(1);
+  EXPECT_EQ(count_asleep(s), s.size());
+  for (std::size_t i = 0; i < m.size(); ++i) f[i] = {0.0, 1.5 * m[i] * kG, 0.0};
+  s.set_external_forces(f);
+  const std::vector<Vec3> x0 = s.positions();
+  s.advance(1);
+  EXPECT_EQ(count_asleep(s), 0u);
+  EXPECT_EQ(s.sleep_stats().islands_woken, s.sleep_stats().islands_slept);
+  // Net upward force 0.5 m g on the free top grains: after 200 more steps every grain rose.
+  s.advance(200);
+  const std::vector<Vec3> x1 = s.positions();
+  std::size_t rose = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) rose += x1[i].y > x0[i].y ? 1 : 0;
+  EXPECT_EQ(rose, x0.size());
+}
+
+TEST(Sleep, ADroppedGrainWakesTheGrainItHitsAndNoOthers) {
+  // A floor of 25 grains 2.5 diameters apart: each its own island (walls do not link).
+  // Once they sleep, a grain dropped from 2 cm onto the middle one wakes that island only.
+  Params p;
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {0.08, 0.1, 0.08};
+  p.sleep.enabled = true;
+  std::vector<Particle> ps;
+  const double d = 6e-3, gap = 2.5 * d;
+  for (int i = 0; i < 5; ++i)
+    for (int k = 0; k < 5; ++k) ps.push_back(particle({0.01 + gap * i, 3e-3, 0.01 + gap * k}));
+  const std::size_t middle = 12;
+  // The dropped grain waits far above the floor, in a corner, until the floor sleeps: it
+  // is moved in by a second solver built from the sleeping state (below).
+  p.dt = default_time_step(p, ps);
+  Solver floor(p, ps);
+  ASSERT_LT(until_asleep(floor, 100, static_cast<Tick>(0.5 / p.dt)), static_cast<Tick>(0.5 / p.dt));
+  EXPECT_EQ(floor.sleep_stats().islands_slept, 25u);
+
+  // The drop: start the floor asleep (sleeping again within the window) with the new grain.
+  std::vector<Particle> with_drop;
+  const std::vector<Vec3> x = floor.positions();
+  for (const Vec3& q : x) with_drop.push_back(particle(q));
+  with_drop.push_back(particle(x[middle] + Vec3{0.0, 0.02, 0.0}));
+  Solver s(p, with_drop);
+  // The floor falls asleep again (all quiet from the start) while the grain falls: 2 cm take
+  // sqrt(2 h / g) = 64 ms; the sleep window is 5 ms.
+  const Tick window = static_cast<Tick>(0.01 / p.dt);
+  s.advance(window);
+  std::vector<bool> asleep = s.asleep();
+  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(asleep[i]) << i;
+  ASSERT_FALSE(asleep[x.size()]);
+  const std::vector<Vec3> resting = s.positions();
+  // Fall and hit: 64 ms, then 10 ms of contact.
+  s.advance(static_cast<Tick>(0.075 / p.dt));
+  EXPECT_EQ(s.sleep_stats().islands_woken, 1u);
+  asleep = s.asleep();
+  // The middle grain was hit: woken and pushed into the floor. The others did not move by
+  // one bit.
+  const std::vector<Vec3> after = s.positions();
+  EXPECT_NE(after[middle].y, resting[middle].y);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (i == middle) continue;
+    EXPECT_TRUE(asleep[i]) << "grain " << i << " far from the impact woke";
+    EXPECT_EQ(std::memcmp(&after[i], &resting[i], sizeof(Vec3)), 0) << "grain " << i << " moved";
+  }
+}
+
+TEST(Sleep, NothingAsleepChangesNothing) {
+  // With thresholds no particle can meet, the bookkeeping runs and never fires: results
+  // are bit-identical to the solver without sleeping.
+  Pour b = pour(400);
+  Params off = b.params;
+  off.sleep.enabled = false;
+  b.params.sleep.speed = 0.0;
+  Solver on(b.params, b.particles), plain(off, b.particles);
+  on.advance(3000);
+  plain.advance(3000);
+  EXPECT_EQ(count_asleep(on), 0u);
+  EXPECT_TRUE(same_bits(on.positions(), plain.positions()));
+  EXPECT_TRUE(same_bits(on.velocities(), plain.velocities()));
+  EXPECT_TRUE(same_bits(on.angular_velocities(), plain.angular_velocities()));
+}
+
+TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
+  // 2,304 grains (above the solver's threshold for threads) stacked four high on a
+  // lattice of touching spheres (rounding links some neighbours sideways, so there are
+  // tens of islands, measured 64), falling asleep as they compress under gravity (the
+  // slowest mode of a four-high stack decays in a few ms; a tall one takes far longer).
+  // Then half the columns are lifted by 2 weights for 10 ms and dropped: they wake, fly,
+  // fall back onto each other and the sleeping half, and fall asleep again, at the same
+  // steps on any thread count.
+  Pour b;
+  LatticeSpec lattice;
+  lattice.hi = {0.144, 0.3, 0.144};
+  lattice.spacing = 6e-3;
+  lattice.count = 2304;
+  lattice.fill = LatticeFill::kBottomUp;
+  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
+  b.params.walls.hi = lattice.hi;
+  b.params.dt = default_time_step(b.params, b.particles);
+  b.params.sleep.enabled = true;
+  const Tick ms = static_cast<Tick>(std::round(1e-3 / b.params.dt));
+  const int saved = omp_get_max_threads();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Solver s(b.params, b.particles);
+    s.advance(40 * ms);
+    const std::size_t n = s.size();
+    std::vector<Vec3> lift(n), none(n);
+    const std::vector<Vec3> x = s.positions();
+    const std::vector<double> m = s.masses();
+    for (std::size_t i = 0; i < n; ++i)
+      if (x[i].x < 0.072) lift[i] = {0.0, 2.0 * m[i] * kG, 0.0};
+    s.set_external_forces(lift);
+    s.advance(10 * ms);
+    s.set_external_forces(none);
+    s.advance(60 * ms);
+    return s;
+  };
+  Solver one = run(1);
+  Solver two = run(2);
+  omp_set_num_threads(saved);
+  const SleepStats a = one.sleep_stats(), c = two.sleep_stats();
+  std::printf("[ sleep ] %zu of %zu asleep at the end; %llu particle-steps slept, %llu islands "
+              "slept, %llu woken\n", a.asleep, one.size(),
+              static_cast<unsigned long long>(a.particle_steps_slept),
+              static_cast<unsigned long long>(a.islands_slept),
+              static_cast<unsigned long long>(a.islands_woken));
+  // Islands slept and woke, and the run ends with some asleep and some awake.
+  EXPECT_GT(a.islands_slept, a.islands_woken);
+  EXPECT_GT(a.islands_woken, 0u);
+  EXPECT_GT(a.asleep, 0u);
+  EXPECT_LT(a.asleep, one.size());
+  EXPECT_EQ(a.particle_steps_slept, c.particle_steps_slept);
+  EXPECT_EQ(a.islands_slept, c.islands_slept);
+  EXPECT_EQ(a.islands_woken, c.islands_woken);
+  EXPECT_EQ(a.asleep, c.asleep);
+  EXPECT_TRUE(same_bits(one.positions(), two.positions()));
+  EXPECT_TRUE(same_bits(one.velocities(), two.velocities()));
+  EXPECT_TRUE(same_bits(one.contact_forces(), two.contact_forces()));
+}
+
+}  // namespace
+}  // namespace cgc::dem
