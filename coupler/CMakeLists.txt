@@ -19,6 +19,7 @@ target_link_libraries(coupler_core PUBLIC cgc_core Eigen3::Eigen OpenMP::OpenMP_
 # recorder, and the orchestrator's run loop. Tests link it.
 find_package(nlohmann_json 3.10 REQUIRED)
 add_library(coupler_app STATIC
+  app/gas_hold.cpp
   app/interphase.cpp
   app/link_messages.cpp
   app/links.cpp

@@ -44,6 +44,10 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   p.skin = d.skin();
   p.rotation = !d.frozen_rotation();
   p.threads = d.threads();
+  if (d.has_sleep() && d.sleep().enabled()) {
+    const wire::SleepSetup& z = d.sleep();
+    p.sleep = {true, z.speed(), z.force(), z.time(), z.wake_force()};
+  }
 
   const std::size_t n = static_cast<std::size_t>(d.radius_size());
   const auto x = plumbing::get_vec3(d.position(), n, "DemSetup.position");
@@ -62,7 +66,7 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   log::info(n, " particles, law ", p.contact_law, ", dt = ", p.dt, " s (", step.steps_per_interval,
             " per coupling interval; t_c = ", step.contact_time, " s, stable up to ", step.stable_step, " s), ",
             omp_get_max_threads(), " threads");
-  fill_state(answer, true, false);
+  fill_state(answer, true, false, false);
   wire::DemStep* out = answer.envelope.mutable_state()->mutable_step();
   out->set_time_step(step.dt);
   out->set_ticks_per_step(step.steps_per_interval);
@@ -84,11 +88,36 @@ void DemService::accept(const Envelope& data) {
 
 void DemService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
   solver_->advance(request.until_tick() - from);
-  fill_state(answer, false, request.with_angular_velocity());
+  fill_state(answer, false, request.with_angular_velocity(), true);
 }
 
-void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity) {
+void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity,
+                            bool may_be_partial) {
   wire::State* st = answer.envelope.mutable_state();
+  st->set_steps_done(solver_->steps_done());
+  if (solver_->params().sleep.enabled) {
+    const dem::SleepStats z = solver_->sleep_stats();
+    wire::SleepCounts* c = st->mutable_sleep();
+    c->set_asleep(static_cast<std::int64_t>(z.asleep));
+    c->set_particle_steps_slept(static_cast<std::int64_t>(z.particle_steps_slept));
+    c->set_sleeps(static_cast<std::int64_t>(z.sleeps));
+    c->set_wakes(static_cast<std::int64_t>(z.wakes));
+    c->set_steps_all_asleep(static_cast<std::int64_t>(z.steps_all_asleep));
+  }
+  // With particles asleep, send only those that moved or changed speed (State.partial):
+  // nothing when the bed slept throughout, a few rattlers when it almost did.
+  const bool same = solver_->revision() == sent_revision_;
+  const bool sleeping = solver_->params().sleep.enabled && solver_->sleep_stats().asleep > 0;
+  if (may_be_partial && !with_angular_velocity && (same || sleeping) && take_changes(same)) {
+    sent_revision_ = solver_->revision();
+    st->set_partial(true);
+    st->mutable_changed()->Add(changed_.begin(), changed_.end());
+    answer.arrays.emplace_back(wire::State::kPositionFieldNumber, changed_position_);
+    answer.arrays.emplace_back(wire::State::kVelocityFieldNumber, changed_velocity_);
+    fill_bulk(*st);
+    return;
+  }
+  sent_revision_ = solver_->revision();
   position_ = solver_->positions();
   velocity_ = solver_->velocities();
   answer.arrays.emplace_back(wire::State::kPositionFieldNumber, position_);
@@ -101,14 +130,33 @@ void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_
     angular_velocity_ = solver_->angular_velocities();
     answer.arrays.emplace_back(wire::State::kAngularVelocityFieldNumber, angular_velocity_);
   }
-  const dem::Diagnostics diag = solver_->diagnostics();
-  st->set_kinetic_energy(diag.kinetic_energy);
-  st->set_max_overlap_ratio(diag.max_overlap_ratio);
-  st->set_mean_contacts(diag.mean_contacts);
+  fill_bulk(*st);
+}
+
+bool DemService::take_changes(bool none) {
+  changed_.clear();
+  changed_position_.clear();
+  changed_velocity_.clear();
+  if (none) return true;
+  const std::vector<Vec3> x = solver_->positions(), v = solver_->velocities();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!(x[i] == position_[i]) || !(v[i] == velocity_[i])) changed_.push_back(static_cast<std::uint32_t>(i));
+  if (changed_.size() > x.size() / 4) return false;  // a full answer is as cheap
+  for (std::uint32_t i : changed_) {
+    changed_position_.push_back(position_[i] = x[i]);
+    changed_velocity_.push_back(velocity_[i] = v[i]);
+  }
+  return true;
+}
+
+void DemService::fill_bulk(wire::State& st) const {
+  const dem::Diagnostics diag = solver_->diagnostics(/*with_elastic_energy=*/false);  // not sent
+  st.set_kinetic_energy(diag.kinetic_energy);
+  st.set_max_overlap_ratio(diag.max_overlap_ratio);
+  st.set_mean_contacts(diag.mean_contacts);
   const dem::BedSummary bed = dem::measure_bed(*solver_, diag);
-  st->set_bed_height(bed.bed_height);
-  st->set_bulk_packing_fraction(bed.bulk_packing);
-  st->set_steps_done(solver_->steps_done());
+  st.set_bed_height(bed.bed_height);
+  st.set_bulk_packing_fraction(bed.bulk_packing);
 }
 
 }  // namespace cgc::dem_service

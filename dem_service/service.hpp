@@ -19,9 +19,20 @@ class DemService final : public plumbing::ServiceHandler {
   void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
 
  private:
-  void fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity);
+  /// The State answer; `may_be_partial`: it may carry the changed particles only (State.partial).
+  void fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity, bool may_be_partial);
   std::unique_ptr<dem::Solver> solver_;
-  std::vector<Vec3> position_, velocity_, angular_velocity_;  ///< by particle id, for the last answer
+  std::uint64_t sent_revision_ = 0;  ///< solver revision at the last State
+  /// By particle id: the particles as the coupler knows them (the last State and those before).
+  std::vector<Vec3> position_, velocity_, angular_velocity_;
+  /// The partial answer: ids that changed since the last State, and their new values.
+  std::vector<std::uint32_t> changed_;
+  std::vector<Vec3> changed_position_, changed_velocity_;
+  /// Fills changed_* (and brings position_/velocity_ up to date) unless more than a quarter
+  /// changed (false: send all); `none`: the solver says nothing changed.
+  bool take_changes(bool none);
+  /// The bulk figures of State.
+  void fill_bulk(cgcosim::wire::State& state) const;
   std::vector<double> radius_;
 };
 

@@ -75,6 +75,10 @@ void FluidService::accept(const Envelope& data) {
 }
 
 void FluidService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
+  if (request.hold()) {  // the coupler holds the gas steady: no step, the same fields
+    answer.envelope.mutable_fields()->set_held(true);
+    return;
+  }
   const Tick until = request.until_tick();
   const double t = static_cast<double>(from) * tick_seconds_;
   const double dt = static_cast<double>(until - from) * tick_seconds_;

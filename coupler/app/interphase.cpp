@@ -40,16 +40,33 @@ Interphase::Interphase(const Scene& scene, const Grid& grid, double max_diameter
 
 Interphase::~Interphase() = default;
 
-ExchangeOut Interphase::map(CouplerState& state) {
+void Interphase::map_porosity(CouplerState& state) {
   const auto t0 = Clock::now();
   const coupling::ParticleSet ps = particle_set(state);
-  const coupling::CellFields& cells = mapper_->map(ps);
-  state.porosity = cells.porosity;
+  const DemState& p = state.particles;
+  if (cells_ != nullptr && p.unchanged()) {
+    ++state.skipped.mappings;
+    reused_floor_hits_ += cells_->floor_hits;  // the floor still acts on the reused porosity
+  } else {
+    if (cells_ != nullptr && p.partial) {  // only the particles that moved
+      cells_ = &mapper_->update(ps, p.changed, p.changed_from_position, p.changed_from_velocity);
+      ++state.skipped.partial_mappings;
+      state.skipped.particles_not_remapped += p.position.size() - p.changed.size();
+    } else {
+      cells_ = &mapper_->map(ps);
+    }
+    state.porosity = cells_->porosity;
+    state.stats.worst_volume_residual =
+        std::max(state.stats.worst_volume_residual, cells_->volume_residual);
+    state.stats.min_porosity = std::min(state.stats.min_porosity, cells_->min_raw_porosity);
+  }
+  state.costs.mapping += since(t0);
+}
+
+ExchangeOut Interphase::exchange(CouplerState& state) {
+  const auto t0 = Clock::now();
   // The gas treats the exchange implicitly over the next step, from its velocity now.
-  const coupling::Exchange& x = force_model_->exchange(ps, cells, state.gas.velocity);
-  state.stats.worst_volume_residual =
-      std::max(state.stats.worst_volume_residual, cells.volume_residual);
-  state.stats.min_porosity = std::min(state.stats.min_porosity, cells.min_raw_porosity);
+  const coupling::Exchange& x = force_model_->exchange(particle_set(state), *cells_, state.gas.velocity);
   state.costs.mapping += since(t0);
   return {state.porosity, x.solid_velocity /* beta-weighted (forces.hpp) */, x.beta};
 }
@@ -70,12 +87,23 @@ ForcesOut Interphase::forces(CouplerState& state, bool exact) {
   return {pf.total, {}, {}};
 }
 
+ForcesOut Interphase::held_forces(CouplerState& state) {
+  const auto t0 = Clock::now();
+  const coupling::ParticleForces& pf =
+      force_model_->refresh(particle_set(state), state.particles.changed, *cells_,
+                            {state.gas.velocity, state.gas.pressure_gradient});
+  state.skipped.forces_kept += state.particles.position.size() - state.particles.changed.size();
+  state.costs.forces += since(t0);
+  if (linearised_) return {pf.pressure, pf.beta, pf.gas_velocity};
+  return {pf.total, {}, {}};
+}
+
 std::span<const Vec3> Interphase::last_force() const {
   return force_model_->last_forces().total;
 }
 
 std::size_t Interphase::floor_hits() const {
-  return mapper_->floor_hits_total();
+  return mapper_->floor_hits_total() + reused_floor_hits_;
 }
 
 }  // namespace cgc::coupler

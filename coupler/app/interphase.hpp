@@ -15,6 +15,7 @@
 
 namespace cgc::coupling {
 class Mapper;
+struct CellFields;
 class ForceModel;
 }  // namespace cgc::coupling
 
@@ -30,12 +31,26 @@ class Interphase {
 
   /// Step 2: the porosity of the particles of `state` (into state.porosity) and the
   /// exchange for the gas from its current velocity. The views stay valid until the next call.
-  ExchangeOut map(CouplerState& state);
+  /// Particles the DEM reports unchanged are not mapped again (the last mapping is theirs;
+  /// counted in state.skipped.mappings); the exchange is always recomputed from the gas.
+  ExchangeOut map(CouplerState& state) {
+    map_porosity(state);
+    return exchange(state);
+  }
+  /// The two halves of map(): the porosity (into state.porosity) ...
+  void map_porosity(CouplerState& state);
+  /// ... and the exchange from it and the gas.
+  ExchangeOut exchange(CouplerState& state);
 
   /// Step 4: the fluid forces on the particles from state.gas, with the beta_i of the last
   /// map(). `exact`: the gas has felt exactly these forces (the serial scheme), so their
   /// momentum residual enters the statistics (unless the DEM re-evaluates the drag).
   ForcesOut forces(CouplerState& state, bool exact);
+
+  /// Step 4 while the gas is held steady (state.gas unchanged since the last forces()):
+  /// only the particles that moved (state.particles.changed) get new forces; after
+  /// map_porosity() of a partial answer.
+  ForcesOut held_forces(CouplerState& state);
 
   /// The total fluid force on each particle of the last forces() call (empty before) [N].
   std::span<const Vec3> last_force() const;
@@ -48,6 +63,8 @@ class Interphase {
   bool linearised_ = false;
   std::string scheme_;
   std::unique_ptr<coupling::Mapper> mapper_;
+  const coupling::CellFields* cells_ = nullptr;  ///< the last mapping (the Mapper's)
+  std::size_t reused_floor_hits_ = 0;            ///< floor hits of the mappings reused
   std::unique_ptr<coupling::ForceModel> force_model_;
 };
 

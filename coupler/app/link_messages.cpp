@@ -28,6 +28,15 @@ void dem_setup(const Scene& scene, wire::DemSetup* d) {
   d->set_skin(scene.dem.skin);
   d->set_frozen_rotation(!scene.dem.rotation);
   for (const auto& [k, v] : scene.dem.options) (*d->mutable_options())[k] = v;
+  if (scene.run.skip.sleep) {
+    const Scene::Run::Skip& z = scene.run.skip;
+    wire::SleepSetup* sl = d->mutable_sleep();
+    sl->set_enabled(true);
+    sl->set_speed(z.sleep_speed);
+    sl->set_force(z.sleep_force);
+    sl->set_time(z.sleep_time);
+    sl->set_wake_force(z.wake_force);
+  }
   const int n = static_cast<int>(scene.particles.size());
   for (auto* a : {d->mutable_position(), d->mutable_velocity(), d->mutable_angular_velocity()})
     a->Reserve(3 * n);
@@ -84,29 +93,64 @@ void fluid_setup(const Scene& scene, const TimeBase& time, wire::FluidSetup* f) 
 
 void take_state(const wire::State& s, std::size_t n, bool with_radii, const std::string& who,
                 DemState& into) {
+  into.steps_done = s.steps_done();
+  into.compute_seconds = s.timing().compute_seconds();
+  const wire::SleepCounts& z = s.sleep();
+  into.sleep = {z.asleep(), z.particle_steps_slept(), z.sleeps(), z.wakes(),
+                z.steps_all_asleep()};
+  into.kinetic_energy = s.kinetic_energy();
+  into.max_overlap_ratio = s.max_overlap_ratio();
+  into.mean_contacts = s.mean_contacts();
+  into.bed_height = s.bed_height();
+  into.bulk_packing_fraction = s.bulk_packing_fraction();
+  into.partial = s.partial();
+  into.changed.clear();
+  if (into.partial) {
+    if (with_radii || into.position.size() != n)
+      throw RunError("State.partial from " + who + " before any full State");
+    const auto& ids = s.changed();
+    into.changed.assign(ids.begin(), ids.end());
+    const std::size_t m = into.changed.size();
+    for (std::size_t k = 0; k < m; ++k)
+      if (into.changed[k] >= n || (k > 0 && into.changed[k] <= into.changed[k - 1]))
+        throw RunError("State.changed from " + who + " must hold ascending particle ids below " +
+                       std::to_string(n));
+    std::vector<Vec3> x, v;
+    plumbing::read_vec3(s.position(), m, "State.position from " + who, x);
+    plumbing::read_vec3(s.velocity(), m, "State.velocity from " + who, v);
+    into.changed_from_position.resize(m);
+    into.changed_from_velocity.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t i = into.changed[k];
+      into.changed_from_position[k] = into.position[i];
+      into.changed_from_velocity[k] = into.velocity[i];
+      into.position[i] = x[k];
+      into.velocity[i] = v[k];
+    }
+    return;
+  }
   if (with_radii) plumbing::read_scalars(s.radius(), n, "State.radius from " + who, into.radius);
   plumbing::read_vec3(s.position(), n, "State.position from " + who, into.position);
   plumbing::read_vec3(s.velocity(), n, "State.velocity from " + who, into.velocity);
   if (s.angular_velocity_size() > 0)
     plumbing::read_vec3(s.angular_velocity(), n, "State.angular_velocity from " + who,
                         into.angular_velocity);
-  into.kinetic_energy = s.kinetic_energy();
-  into.max_overlap_ratio = s.max_overlap_ratio();
-  into.mean_contacts = s.mean_contacts();
-  into.bed_height = s.bed_height();
-  into.bulk_packing_fraction = s.bulk_packing_fraction();
-  into.steps_done = s.steps_done();
-  into.compute_seconds = s.timing().compute_seconds();
 }
 
 void take_fields(const wire::Fields& f, std::size_t cells, const std::string& who, GasState& into) {
+  into.held = f.held();
+  into.compute_seconds = f.timing().compute_seconds();
+  if (into.held) {  // a held gas: the fields as they were, no solve
+    into.iterations = 0;
+    into.residual = 0.0;
+    return;
+  }
   plumbing::read_vec3(f.velocity(), cells, "Fields.velocity from " + who, into.velocity);
   plumbing::read_scalars(f.pressure(), cells, "Fields.pressure from " + who, into.pressure);
   plumbing::read_vec3(f.pressure_gradient(), cells, "Fields.pressure_gradient from " + who,
                       into.pressure_gradient);
   into.iterations = f.iterations();
   into.residual = f.residual();
-  into.compute_seconds = f.timing().compute_seconds();
 }
 
 DemStep take_step(const wire::DemStep& s, double interval, const std::string& who) {

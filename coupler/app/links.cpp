@@ -76,11 +76,12 @@ struct Links::Impl {
     if (!socket.send(p.name, e, arrays)) throw ServiceFailure(describe(p) + " is not connected");
   }
 
-  void send_advance(Peer& p, Tick from, Tick until, bool with_angular_velocity = false) {
+  void send_advance(Peer& p, Tick from, Tick until, bool with_angular_velocity = false, bool hold = false) {
     Envelope a;
     a.set_sim_tick(from);
     a.mutable_advance()->set_until_tick(until);
     if (with_angular_velocity) a.mutable_advance()->set_with_angular_velocity(true);
+    if (hold) a.mutable_advance()->set_hold(true);
     tick = from;
     send(p, a);
   }
@@ -300,6 +301,10 @@ void FluidLink::send_exchange(Tick tick, const ExchangeOut& x) {
 
 void FluidLink::advance(Tick from, Tick until) {
   links_.impl_->send_advance(links_.impl_->fluid, from, until);
+}
+
+void FluidLink::hold(Tick from, Tick until) {
+  links_.impl_->send_advance(links_.impl_->fluid, from, until, false, true);
 }
 
 void FluidLink::await_fields(Tick tick, GasState& into) {

@@ -52,6 +52,7 @@ class FluidLink final : public FluidPeer {
 
   void send_exchange(Tick tick, const ExchangeOut& exchange) override;
   void advance(Tick from, Tick until) override;
+  void hold(Tick from, Tick until) override;
   void await_fields(Tick tick, GasState& into) override;
 
   const LinkCosts& costs() const;

@@ -65,8 +65,11 @@ void Orchestrator::set_up() {
     state_.gas.pressure.assign(grid.cells(), 0.0);
     state_.gas.pressure_gradient.assign(grid.cells(), Vec3{});
   }
-  const SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr,
-                          interphase_.get()};
+  SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};
+  const Scene::Run::Skip& skip = scene_.run.skip;
+  parts.hold = {skip.steady_gas,      skip.gas_tolerance,       time_.ticks(skip.gas_max_hold),
+                time_.dt,             scene_.fluid.cells[0],    scene_.fluid.cells[1],
+                scene_.gas.inflow_schedule};
   scheme_ = make_scheme(interphase_ ? scene_.coupling.scheme : "dem_only", parts);
 }
 
@@ -117,6 +120,11 @@ int Orchestrator::run() {
       const Tick next = state_.tick + time_.ticks_per_coupling;
       // The spins go to bed.h5: ask for them when this step may be the last.
       scheme_->step(next, next == end_tick_ || may_stop, state_);
+      if (const DemState& p = state_.particles; p.partial) {
+        ++state_.skipped.partial_states;
+        state_.skipped.particles_not_sent += p.position.size() - p.changed.size();
+        if (p.changed.empty()) ++state_.skipped.unchanged_states;
+      }
       if (interphase_) account_gas();
       state_.tick = next;
       ++state_.coupling_steps;

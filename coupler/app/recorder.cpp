@@ -130,10 +130,15 @@ void Recorder::progress(const CouplerState& s, bool final) {
   const double t = time_.seconds(s.tick), t_end = time_.seconds(end_tick_);
   const double rate = wall > 0 ? static_cast<double>(s.tick) / wall : 0.0;
   const double eta = rate > 0 ? static_cast<double>(end_tick_ - s.tick) / rate : 0.0;
-  char line[200];
-  std::snprintf(line, sizeof line,
-                "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s", t, t_end,
-                100.0 * t / t_end, rate, wall, eta);
+  char line[240];
+  const int used = std::snprintf(line, sizeof line,
+                                 "t = %.4g / %.4g s (%3.0f%%)  %.0f DEM steps/s  wall %.1f s  ETA %.1f s", t,
+                                 t_end, 100.0 * t / t_end, rate, wall, eta);
+  if (scene_.run.skip.sleep && !s.particles.position.empty() && used > 0 &&
+      static_cast<std::size_t>(used) < sizeof line)
+    std::snprintf(line + used, sizeof line - static_cast<std::size_t>(used), "  awake %.1f%%",
+                  100.0 * (1.0 - static_cast<double>(s.particles.sleep.asleep) /
+                                     static_cast<double>(s.particles.position.size())));
   log::info(line);
 }
 
@@ -229,6 +234,36 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
                               {"effective_samples", e.effective_samples},
                               {"samples", e.samples}};
     }
+  }
+  {
+    // What was skipped, and what it saved: the slept particle-steps at the DEM's mean cost
+    // of an awake one (an upper bound: a sleeping particle next to an awake one still costs
+    // a little).
+    const DemState::Sleep& z = p.sleep;
+    const double all = static_cast<double>(s.tick) * n;
+    const double slept = static_cast<double>(z.particle_steps_slept);
+    const double awake = all - slept;
+    const double dem_saved = awake > 0.0 ? r.dem.compute_seconds / awake * slept : 0.0;
+    Json& k = j["skipped"];
+    k["sleep"] = scene_.run.skip.sleep;
+    k["particle_steps_slept"] = z.particle_steps_slept;
+    k["slept_fraction"] = all > 0.0 ? slept / all : 0.0;
+    k["asleep_at_end"] = z.asleep;
+    k["sleeps"] = z.sleeps;
+    k["wakes"] = z.wakes;
+    k["dem_steps_all_asleep"] = z.steps_all_asleep;
+    k["dem_answers"] = {{"partial", s.skipped.partial_states},
+                        {"unchanged", s.skipped.unchanged_states},
+                        {"particles_not_sent", s.skipped.particles_not_sent},
+                        {"bytes_not_sent", static_cast<double>(s.skipped.particles_not_sent) * 6.0 * sizeof(double)}};
+    k["mappings"] = {{"skipped", s.skipped.mappings},
+                     {"partial", s.skipped.partial_mappings},
+                     {"particles_not_remapped", s.skipped.particles_not_remapped}};
+    k["estimated_dem_seconds_saved"] = dem_saved;
+    k["steady_gas"] = scene_.run.skip.steady_gas;
+    k["fluid_steps_held"] = s.skipped.fluid_steps_held;
+    k["particle_forces_kept"] = s.skipped.forces_kept;
+    k["last_gas_change"] = s.hold.change;
   }
   if (fluid)  // where the cells of run.h5's fields lie
     j["grid"] = {

@@ -256,6 +256,27 @@ Scene read(SceneReader& r) {
       throw InputError("run.stop_when", "the series it watches are the gas's and the bed's: give a fluid.model");
   }
 
+  Scene::Run::Skip& skip = s.run.skip;
+  skip.sleep = r.boolean({"run.skip.sleep", false,
+                          "a particle that stays quiescent sleeps (held at rest, not integrated, its contacts "
+                          "with sleeping particles held) until the force on it moves"});
+  skip.sleep_speed = r.number({"run.skip.sleep_speed", 1e-3, 0.0, 1e3, false, "m/s",
+                               "quiescent: speed and rim speed |w| r below this ..."});
+  skip.sleep_force = r.number({"run.skip.sleep_force", 0.02, 0.0, 1e3, false, "",
+                               "... and the net force on the particle below this fraction of its weight ..."});
+  skip.sleep_time = r.number({"run.skip.sleep_time", 5e-3, 0.0, 1e6, false, "s",
+                              "... at every DEM step for this long; then it sleeps"});
+  skip.steady_gas = r.boolean({"run.skip.steady_gas", false,
+                               "no fluid step while the gas has stopped changing and the bed hardly moves "
+                               "(a partial DEM answer, the porosity within run.skip.gas_tolerance)"});
+  skip.gas_tolerance = r.number({"run.skip.gas_tolerance", 1e-5, 0.0, 1.0, true, "",
+                                 "the gas counts as steady when a solved step changed no cell's velocity or "
+                                 "pressure gradient by more than this fraction of the largest one"});
+  skip.gas_max_hold = r.number({"run.skip.gas_max_hold", 0.05, 0.0, 1e6, true, "s",
+                                "longest hold of the gas before one step is solved again to check it"});
+  skip.wake_force = r.number({"run.skip.wake_force", 0.01, 0.0, 1e3, false, "",
+                              "a sleeping particle wakes, with those it touches, when its contact plus gas force moves by this fraction of its weight"});
+
   s.measure.probe_low = r.number({"measure.probe_low", 0.02, -1e6, 1e6, false, "m",
                                   "height of the lower pressure probe of the bed pressure gradient"});
   s.measure.probe_high = r.number({"measure.probe_high", 0.12, -1e6, 1e6, false, "m",

@@ -105,6 +105,18 @@ struct Scene {
       double min_time = 0.05;        ///< never before [s]
       double window = 0.1;           ///< of the steady test [s]
     } stop_when;
+    /// What a run may skip (run.skip.*; DESIGN.md "Skipping"): sleeping particles in the DEM.
+    /// Re-mapping an unchanged bed and resending it are always skipped (they are exact).
+    struct Skip {
+      bool sleep = false;           ///< quiescent particles sleep (dem_core Sleep)
+      double sleep_speed = 1e-3;    ///< quiescent below this speed [m/s]
+      double sleep_force = 0.02;    ///< ... and this net force over the weight [-]
+      double sleep_time = 5e-3;     ///< ... for this long [s]
+      double wake_force = 0.01;     ///< wake when the force on it moves by this x weight [-]
+      bool steady_gas = false;      ///< hold the gas while it and the bed are steady (gas_hold.hpp)
+      double gas_tolerance = 1e-5;  ///< relative change per step below which the gas is steady [-]
+      double gas_max_hold = 0.05;   ///< longest hold before one step is solved again [s]
+    } skip;
   } run;
 
   struct Measure {

@@ -9,10 +9,35 @@ namespace {
 class GasScheme : public CouplingScheme {
  protected:
   explicit GasScheme(const SchemeParts& p)
-      : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase) {}
+      : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase), hold_(p.hold) {}
+
+  /// The gas half of a step from s.tick to `next`, up to sending the fluid its Advance:
+  /// held steady (app/gas_hold.hpp) or solved. True when held.
+  bool start_gas(Tick next, CouplerState& s) {
+    interphase_.map_porosity(s);
+    if (may_hold(hold_, s, next)) {
+      note_held(s);
+      fluid_.hold(s.tick, next);
+      return true;
+    }
+    note_solving(hold_, s);
+    fluid_.send_exchange(s.tick, interphase_.exchange(s));
+    fluid_.advance(s.tick, next);
+    return false;
+  }
+  /// The forces for the DEM: of the particles that moved only while the gas is held.
+  ForcesOut particle_forces(bool held, bool exact, CouplerState& s) {
+    return held ? interphase_.held_forces(s) : interphase_.forces(s, exact);
+  }
+  void finish_gas(bool held, Tick next, CouplerState& s) {
+    fluid_.await_fields(next, s.gas);
+    if (!held) note_solved(hold_, s);
+  }
+
   DemPeer& dem_;
   FluidPeer& fluid_;
   Interphase& interphase_;
+  GasHoldRule hold_;
 };
 
 /// The gas advances first on the solid phase of the step's start; then the particles
@@ -22,10 +47,9 @@ class Serial final : public GasScheme {
  public:
   explicit Serial(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
-    fluid_.send_exchange(s.tick, interphase_.map(s));
-    fluid_.advance(s.tick, next);
-    fluid_.await_fields(next, s.gas);
-    dem_.send_forces(s.tick, interphase_.forces(s, /*exact=*/true));
+    const bool held = start_gas(next, s);
+    finish_gas(held, next, s);
+    dem_.send_forces(s.tick, particle_forces(held, /*exact=*/true, s));
     dem_.advance(s.tick, next, with_angular_velocity);
     dem_.await_state(next, s.particles);
   }
@@ -37,11 +61,10 @@ class Parallel final : public GasScheme {
  public:
   explicit Parallel(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
-    fluid_.send_exchange(s.tick, interphase_.map(s));
-    fluid_.advance(s.tick, next);
-    dem_.send_forces(s.tick, interphase_.forces(s, /*exact=*/false));
+    const bool held = start_gas(next, s);
+    dem_.send_forces(s.tick, particle_forces(held, /*exact=*/false, s));
     dem_.advance(s.tick, next, with_angular_velocity);
-    fluid_.await_fields(next, s.gas);
+    finish_gas(held, next, s);
     dem_.await_state(next, s.particles);
   }
 };

@@ -9,6 +9,7 @@
 // answers in `state` (particles, gas, porosity); the caller then moves state.tick on.
 #include <memory>
 
+#include "app/gas_hold.hpp"
 #include "app/interphase.hpp"
 #include "app/services.hpp"
 #include "app/state.hpp"
@@ -22,6 +23,7 @@ struct SchemeParts {
   DemPeer& dem;
   FluidPeer* fluid = nullptr;
   Interphase* interphase = nullptr;
+  GasHoldRule hold;  ///< when the gas may be held steady (disabled by default)
 };
 
 class CouplingScheme {

@@ -27,6 +27,21 @@ struct DemState {
   double bulk_packing_fraction = 0.0;  ///< [-]
   Tick steps_done = 0;                 ///< DEM steps since Setup
   double compute_seconds = 0.0;        ///< the DEM's own compute time for this answer [s]
+  /// The last answer was partial (State.partial): only the particles in `changed` (ids,
+  /// ascending) moved or changed speed; `changed_from` holds their position and velocity
+  /// before it. Empty `changed`: nothing moved.
+  bool partial = false;
+  std::vector<std::uint32_t> changed;
+  std::vector<Vec3> changed_from_position, changed_from_velocity;
+  /// Nothing moved since the previous answer.
+  bool unchanged() const { return partial && changed.empty(); }
+  /// Sleeping particles (run.skip.sleep), as the DEM counts them since Setup.
+  struct Sleep {
+    long long asleep = 0;                ///< particles asleep now
+    long long particle_steps_slept = 0;  ///< particle-steps not integrated
+    long long sleeps = 0, wakes = 0;     ///< times a particle fell asleep, woke
+    long long steps_all_asleep = 0;      ///< DEM steps in which nothing moved
+  } sleep;
 };
 
 /// The gas at a tick as the fluid reports it, by cell (Grid::index order).
@@ -37,6 +52,7 @@ struct GasState {
   int iterations = 0;                   ///< pressure-solver iterations of the last step
   double residual = 0.0;                ///< its final relative residual
   double compute_seconds = 0.0;         ///< the fluid's own compute time for this answer [s]
+  bool held = false;                    ///< the last answer was to a hold: the fields as they were
 };
 
 /// The step the DEM chose for the scene's particles and contact law (its answer to Setup).
@@ -97,6 +113,9 @@ class FluidPeer {
   virtual void send_exchange(Tick tick, const ExchangeOut& exchange) = 0;
   /// Asks for a fluid step from `from` to `until`.
   virtual void advance(Tick from, Tick until) = 0;
+  /// Asks the fluid to move from `from` to `until` without a step, its fields held
+  /// (run.skip.steady_gas); the answer leaves the GasState as it was.
+  virtual void hold(Tick from, Tick until) = 0;
   /// Waits for the answer stamped `tick` and decodes it into `into` (arrays reused).
   virtual void await_fields(Tick tick, GasState& into) = 0;
 };

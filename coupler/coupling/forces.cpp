@@ -107,6 +107,43 @@ const Exchange& ForceModel::exchange(const ParticleSet& particles, const CellFie
   return exchange_;
 }
 
+const ParticleForces& ForceModel::refresh(const ParticleSet& particles, std::span<const std::uint32_t> changed,
+                                          const CellFields& cells, const GasFields& gas) {
+  check_particles(particles, grid_.lo, grid_.hi);
+  CGC_ASSERT(exchange_.particle_beta.size() == particles.size(), "refresh() needs exchange() with the same particles first");
+  const Vec3 hydrostatic = gas_.density * gravity_;
+  for (std::uint32_t q : changed) {
+    CGC_ASSERT(q < particles.size(), "refresh(): a changed index past the particles");
+    const Stencil s = interp_.stencil(particles.positions[q]);
+    Vec3 u{}, gp{};
+    double eps = 0.0;
+    for (std::size_t c = 0; c < 8; ++c) {
+      u += gas.velocity[s.cell[c]] * s.weight[c];
+      gp += gas.pressure_gradient[s.cell[c]] * s.weight[c];
+      eps += cells.porosity[s.cell[c]] * s.weight[c];
+    }
+    eps = std::min(eps, 1.0);  // round-off of the weights (exchange())
+    const Vec3& v = particles.velocities[q];
+    const double beta = coarse_beta(law_, particles.coarse_grain(q), eps, norm(u - v), gas_);
+    if (!(eps > 0.0) || !std::isfinite(beta) || beta < 0.0) {
+      std::ostringstream m;
+      m << "drag law gave beta_p = " << beta << " kg/s for particle " << q << " at porosity " << eps;
+      throw RunError(m.str());
+    }
+    exchange_.particle_beta[q] = beta;
+    exchange_.particle_porosity[q] = eps;
+    exchange_.particle_gas_velocity[q] = u;
+    const Vec3 fd = beta * (u - v);
+    const Vec3 fp = -sphere_volume(particles.radii[q]) * (gp + hydrostatic);
+    forces_.drag[q] = fd;
+    forces_.pressure[q] = fp;
+    forces_.total[q] = fd + fp;
+    forces_.beta[q] = beta;
+    forces_.gas_velocity[q] = u;
+  }
+  return forces_;
+}
+
 const ParticleForces& ForceModel::forces(const ParticleSet& particles, const GasFields& gas,
                                          DragUpdate update) {
   check_particles(particles, grid_.lo, grid_.hi);

@@ -29,6 +29,7 @@
 // `gravity` is set, which adds the hydrostatic buoyancy back; give gravity = 0 when the
 // gradient is of the full pressure).
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -100,6 +101,12 @@ class ForceModel {
   const ParticleForces& forces(const ParticleSet& particles, const GasFields& gas,
                                DragUpdate update = DragUpdate::kFrozen);
 
+  /// While the gas is held steady: the beta_i and forces of the particles `changed` only
+  /// (indices; their positions or speeds changed) against `cells` and `gas`, as exchange()
+  /// and a frozen forces() would give them; every other particle keeps those of the last
+  /// call. The cell exchange is left as it was (the gas does not step).
+  const ParticleForces& refresh(const ParticleSet& particles, std::span<const std::uint32_t> changed,
+                                const CellFields& cells, const GasFields& gas);
   /// Both steps on one gas field (exchange, then frozen forces).
   const ParticleForces& compute(const ParticleSet& particles, const CellFields& cells,
                                 const GasFields& gas) {

@@ -81,6 +81,7 @@ Mapper::Mapper(const Grid& grid, const MappingParams& params, double max_diamete
   CGC_ASSERT(h.x > 0.0 && h.y > 0.0 && h.z > 0.0, "grid box must have hi > lo on every axis");
   scratch_.resize(sum_.chunks());
   chunk_volume_.assign(sum_.chunks(), 0.0);
+  raw_.assign(grid.cells() * kComp, 0.0);
   packed_.assign(grid.cells() * kComp, 0.0);
   work_.assign(grid.cells() * kComp, 0.0);
   fields_.porosity.assign(grid.cells(), 1.0);
@@ -88,7 +89,20 @@ Mapper::Mapper(const Grid& grid, const MappingParams& params, double max_diamete
   fields_.solid_velocity.assign(grid.cells(), Vec3{});
 }
 
-void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Scratch& s) const {
+void Mapper::add_centre(const Vec3& p, double r, const Vec3& v, double sign, double* buf) const {
+  const double vp = sign * sphere_volume(r);
+  const std::size_t c = grid_.index(cell_of(p.x, grid_.lo.x, inv_h_.x, grid_.nx),
+                                    cell_of(p.y, grid_.lo.y, inv_h_.y, grid_.ny),
+                                    cell_of(p.z, grid_.lo.z, inv_h_.z, grid_.nz));
+  double* dst = buf + c * kComp;
+  dst[0] += vp;
+  dst[1] += vp * v.x;
+  dst[2] += vp * v.y;
+  dst[3] += vp * v.z;
+}
+
+void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double sign, double* buf,
+                         Scratch& s) const {
   const int n[3] = {grid_.nx, grid_.ny, grid_.nz};
   int first[3], count[3];
   for (int a = 0; a < 3; ++a) {
@@ -139,7 +153,7 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
         const double wa = va ? vp - below : 0.0, wb = vb ? below : 0.0;
         const double total = wb + wa;
         CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
-        const double scale = vp / total;
+        const double scale = (sign * vp) / total;
         int ijk[3] = {cell[0][1], cell[1][1], cell[2][1]};
         const std::size_t ia = grid_.index(ijk[0], ijk[1], ijk[2]);
         ijk[ax] = cell[ax][0];
@@ -163,7 +177,7 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
         total += o[i];
       }
       CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
-      const double scale = vp / total;
+      const double scale = (sign * vp) / total;
       for (int i = 0; i < 8; ++i) {
         const double w = o[i];
         if (w == 0.0) continue;
@@ -212,7 +226,7 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
   for (std::size_t c = 0; c < cells; ++c) total += vol[c];
   CGC_ASSERT(total > 0.0, "sphere has no overlap with the grid");
   const double vp = sphere_volume(r);
-  const double scale = vp / total;
+  const double scale = (sign * vp) / total;
   const std::size_t sy = static_cast<std::size_t>(grid_.nx), sz = sy * static_cast<std::size_t>(grid_.ny);
   const std::size_t base = grid_.index(first[0], first[1], first[2]);
   std::size_t c = 0;
@@ -235,7 +249,6 @@ void Mapper::add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Sc
 const CellFields& Mapper::map(const ParticleSet& particles) {
   check_particles(particles, grid_.lo, grid_.hi);
   const std::size_t n = particles.size();
-  const Vec3& inv_h = inv_h_;
   sum_.clear();
   const auto chunks = static_cast<std::int64_t>(sum_.chunks());
 #pragma omp parallel for schedule(dynamic, 1) if (static_cast<std::int64_t>(n) >= kParallelMinParticles)
@@ -248,24 +261,40 @@ const CellFields& Mapper::map(const ParticleSet& particles) {
       const Vec3& p = particles.positions[q];
       const Vec3& v = particles.velocities[q];
       const double r = particles.radii[q];
-      const double vp = sphere_volume(r);
-      volume += vp;
-      if (scheme_ == PorosityScheme::kCentre) {
-        const std::size_t c = grid_.index(cell_of(p.x, grid_.lo.x, inv_h.x, grid_.nx),
-                                          cell_of(p.y, grid_.lo.y, inv_h.y, grid_.ny),
-                                          cell_of(p.z, grid_.lo.z, inv_h.z, grid_.nz));
-        double* dst = buf + c * kComp;
-        dst[0] += vp;
-        dst[1] += vp * v.x;
-        dst[2] += vp * v.y;
-        dst[3] += vp * v.z;
-      } else {
-        add_divided(p, r, v, buf, scratch_[k]);
-      }
+      volume += sphere_volume(r);
+      if (scheme_ == PorosityScheme::kCentre) add_centre(p, r, v, 1.0, buf);
+      else add_divided(p, r, v, 1.0, buf, scratch_[k]);
     }
     chunk_volume_[k] = volume;
   }
-  sum_.reduce(packed_);
+  sum_.reduce(raw_);
+  return finish();
+}
+
+const CellFields& Mapper::update(const ParticleSet& particles, std::span<const std::uint32_t> changed,
+                                 std::span<const Vec3> from_position, std::span<const Vec3> from_velocity) {
+  CGC_ASSERT(from_position.size() == changed.size() && from_velocity.size() == changed.size(),
+             "Mapper::update: one old position and velocity per changed particle");
+  CGC_ASSERT(raw_.size() == grid_.cells() * kComp, "Mapper::update before any map()");
+  check_particles(particles, grid_.lo, grid_.hi);
+  double* buf = raw_.data();
+  for (std::size_t k = 0; k < changed.size(); ++k) {
+    const std::size_t q = changed[k];
+    CGC_ASSERT(q < particles.size(), "Mapper::update: a changed index past the particles");
+    const double r = particles.radii[q];
+    if (scheme_ == PorosityScheme::kCentre) {
+      add_centre(from_position[k], r, from_velocity[k], -1.0, buf);
+      add_centre(particles.positions[q], r, particles.velocities[q], 1.0, buf);
+    } else {
+      add_divided(from_position[k], r, from_velocity[k], -1.0, buf, scratch_[0]);
+      add_divided(particles.positions[q], r, particles.velocities[q], 1.0, buf, scratch_[0]);
+    }
+  }
+  return finish();
+}
+
+const CellFields& Mapper::finish() {
+  packed_ = raw_;
   if (scheme_ == PorosityScheme::kSmoothed) smoother_.apply(packed_, kComp, work_);
 
   const double vcell = grid_.cell_volume();

@@ -28,6 +28,8 @@
 // exchange (beta per cell) is spread with the trilinear interpolation weights instead,
 // whatever the scheme, so that it is exactly consistent with the drag (forces.hpp).
 #include <cstddef>
+#include <span>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -83,6 +85,15 @@ class Mapper {
   /// Maps the particles; returns fields owned by the Mapper (valid until the next call).
   const CellFields& map(const ParticleSet& particles);
 
+  /// Brings the last map() (or update()) up to date when only the particles `changed`
+  /// (indices into `particles`, which holds their new state) have moved or changed speed,
+  /// from `from_position` and `from_velocity` (one per changed particle): their old share
+  /// is taken out of the cells and the new one put in, in the order given, then smoothed
+  /// and turned into porosity as map() does. Equal to map() up to round-off (the sums are
+  /// formed in another order); the same inputs give the same bits on any thread count.
+  const CellFields& update(const ParticleSet& particles, std::span<const std::uint32_t> changed,
+                           std::span<const Vec3> from_position, std::span<const Vec3> from_velocity);
+
   /// Cells the floor has acted on over all calls so far.
   std::size_t floor_hits_total() const { return floor_hits_total_; }
   /// The scheme in use.
@@ -98,7 +109,11 @@ class Mapper {
   struct Scratch {
     std::vector<double> xf, yf, zf, vol;
   };
-  void add_divided(const Vec3& p, double r, const Vec3& v, double* buf, Scratch& s) const;
+  /// Adds `sign` (+1 or -1) times the share of one sphere to the cells of `buf`.
+  void add_divided(const Vec3& p, double r, const Vec3& v, double sign, double* buf, Scratch& s) const;
+  void add_centre(const Vec3& p, double r, const Vec3& v, double sign, double* buf) const;
+  /// Smoothing (into packed_) and porosity from raw_, with the statistics.
+  const CellFields& finish();
 
   Grid grid_;
   Vec3 h_, inv_h_;  ///< cell size and its inverse per axis
@@ -107,7 +122,8 @@ class Mapper {
   Smoother smoother_;
   ChunkedSum sum_;
   std::vector<Scratch> scratch_;  ///< one per chunk
-  std::vector<double> packed_;    ///< cells x 4: volume, volume x velocity
+  std::vector<double> raw_;       ///< cells x 4: volume, volume x velocity, as deposited
+  std::vector<double> packed_;    ///< the same after smoothing
   std::vector<double> work_;
   std::vector<double> chunk_volume_;
   CellFields fields_;

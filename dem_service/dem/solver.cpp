@@ -23,6 +23,9 @@
 // (rebuild, pair_forces, sum_forces, elastic_energy) are compiled for that law. The law is
 // chosen once per Solver (contact_laws(), below); a whole advance() is one virtual call and
 // the law's kernel is inline in the contact loop.
+//
+// Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
+// skipped by every pass; while none sleeps, every pass is the one described above.
 #include "dem/solver.hpp"
 
 #include <omp.h>
@@ -155,19 +158,32 @@ struct SolverState {
   // Sleeping particles (Params::sleep), per slot; see the Sleep section below.
   Sleep sleep;
   std::uint32_t sleep_window = 0;      // steps a particle must stay quiescent
-  Tick check_every = 1;                // steps between two looks for islands to put to sleep
+  Tick check_every = 1;                // steps between two looks for particles to put to sleep
   Tick since_check = 0;
   double speed2 = 0.0, accel2 = 0.0;   // squared limits: speed [m^2/s^2], net acceleration
+  double wake2 = 0.0;                  // (wake_force |g|)^2 [m^2/s^4]
   double g2 = 0.0;                     // |g|^2 [m^2/s^4]
   std::vector<std::uint8_t> asleep;    // 1: asleep
+  // 1: processed each step: awake, or asleep with an awake listed partner (whose pair
+  // forces it must watch). Every sleeping particle with an awake partner is live.
+  std::vector<std::uint8_t> live;
+  std::vector<std::uint32_t> live_list;  // the live slots, ascending
+  bool live_dirty = true;                // live changed since live_list was built
+  std::vector<std::uint8_t> wake;      // set by sum_forces: the force on it changed
   std::vector<std::uint32_t> quiet;    // consecutive quiescent steps, up to sleep_window
-  std::vector<std::uint32_t> island;   // of a sleeping particle: the lowest id in its island
-  std::vector<Vec3> f_rest;            // external force at rest when it fell asleep [N]
-  std::vector<std::uint8_t> wake_flag;  // by island label (a particle id): wake it
-  std::vector<std::uint32_t> uf;       // union-find parents (fall_asleep's scratch)
+  std::vector<Vec3> fc_rest, ext_rest;  // contact and external force when it fell asleep [N]
+  std::vector<double> load_limit2;     // (wake_force x its load, Sleep section)^2 [N^2]
+  std::vector<Vec3> fw;                // wall force of the last step it was awake [N]
   std::size_t n_asleep = 0;
   SleepStats sleep_stats;
   std::uint64_t revision = 0;
+  // The diagnostics of the held part (pairs of two sleeping particles, sleeping particles at
+  // walls), which only change when a particle falls asleep or wakes or the list is rebuilt
+  // (held_version counts those).
+  std::uint64_t held_version = 0;
+  mutable std::uint64_t held_cached = ~std::uint64_t{0};
+  mutable std::size_t held_contacts = 0;
+  mutable double held_worst = 0.0;
 
   // Per listed pair.
   PairList pairs;
@@ -180,10 +196,17 @@ struct SolverState {
   Vec3 rest_force(std::size_t i) const {
     return drag ? f_ext[i] + beta[i] * u[i] : f_ext[i];
   }
+  // The wake test of a sleeping particle (Sleep section).
+  bool force_moved(std::size_t i) const {
+    const Vec3 de = rest_force(i) - ext_rest[i];
+    const Vec3 dc = fc[i] - fc_rest[i];
+    return dot(de, de) > wake2 * m[i] * m[i] || dot(dc, dc) > load_limit2[i];
+  }
   void wake_on_forces();
-  void wake_touched();
-  void wake_flagged();
+  void wake_marked();
   void fall_asleep();
+  void mark_live();
+  void build_live_list();
   void after_step();
   // Overlap of pair p [m] (<= 0: apart).
   double overlap(std::size_t p) const {
@@ -241,13 +264,13 @@ class EngineFor final : public LawEngine {
     for (Tick k = 0; k < steps; ++k) {
       if (n_asleep == n && n > 0) {
         // Nothing moves: every particle is held, the walls are fixed, and only a change of
-        // the external forces (checked above, once per call) can wake an island.
+        // the external forces (checked above, once per call) can wake one.
         sleep_stats.particle_steps_slept += n;
         ++sleep_stats.steps_all_asleep;
         continue;
       }
+      if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
-      if (n_asleep > 0) wake_touched();
       pair_forces(dt);
       sum_forces(dt, true);
       after_step();
@@ -263,6 +286,11 @@ class EngineFor final : public LawEngine {
   void rebuild();
   void pair_forces(double dt_hist);
   void sum_forces(double dt_hist, bool kick);
+  // One particle's part of pair_forces and sum_forces, awake or asleep (Sleep section).
+  void awake_row(std::size_t i, double dt_hist);
+  void asleep_row(std::size_t i, double dt_hist);
+  void awake_sum(std::size_t i, double dt_hist, bool kick, bool watch);
+  void asleep_sum(std::size_t i);
 };
 
 }  // namespace
@@ -276,27 +304,35 @@ void EngineFor<Law>::rebuild() {
   for (std::size_t k = 0; k < n; ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
 
   // fc and tc are not permuted when every particle is awake: a rebuild is always followed
-  // by a force evaluation. A sleeping particle keeps its forces.
-  // Carry the springs of the old pairs, keyed by the lower new slot (oriented from it).
+  // by a force evaluation. A sleeping particle keeps its forces, and a pair of sleeping
+  // particles its force too.
+  // Carry the springs (and held forces) of the old pairs, keyed by the lower new slot
+  // (oriented from it).
+  const bool held = n_asleep > 0;
+  auto carried = [&](std::size_t p) {
+    return !(xi[p].x == 0.0 && xi[p].y == 0.0 && xi[p].z == 0.0) ||
+           (held && asleep[pairs.first[p]] && asleep[pairs.second[p]]);
+  };
   std::vector<std::uint32_t> carry_start(n + 1, 0);
   const std::size_t old_pairs = pairs.size();
   for (std::size_t p = 0; p < old_pairs; ++p) {
-    if (xi[p].x == 0.0 && xi[p].y == 0.0 && xi[p].z == 0.0) continue;
+    if (!carried(p)) continue;
     const std::uint32_t a = new_slot[pairs.first[p]], b = new_slot[pairs.second[p]];
     ++carry_start[std::min(a, b) + 1];
   }
   for (std::size_t k = 0; k < n; ++k) carry_start[k + 1] += carry_start[k];
   std::vector<std::uint32_t> carry_partner(carry_start[n]);
-  std::vector<Vec3> carry_xi(carry_start[n]);
+  std::vector<Vec3> carry_xi(carry_start[n]), carry_pf(held ? carry_start[n] : 0);
   {
     std::vector<std::uint32_t> fill(carry_start.begin(), carry_start.end() - 1);
     for (std::size_t p = 0; p < old_pairs; ++p) {
-      if (xi[p].x == 0.0 && xi[p].y == 0.0 && xi[p].z == 0.0) continue;
+      if (!carried(p)) continue;
       const std::uint32_t a = new_slot[pairs.first[p]], b = new_slot[pairs.second[p]];
       const std::uint32_t key = std::min(a, b);
       const std::uint32_t at = fill[key]++;
       carry_partner[at] = std::max(a, b);
       carry_xi[at] = a < b ? xi[p] : -xi[p];
+      if (held) carry_pf[at] = a < b ? pf[p] : -pf[p];
     }
   }
 
@@ -318,10 +354,12 @@ void EngineFor<Law>::rebuild() {
   }
   if (sleep.enabled) {
     permute(quiet, order, nt);
-    if (n_asleep > 0) {
+    if (held) {
       permute(asleep, order, nt);
-      permute(island, order, nt);
-      permute(f_rest, order, nt);
+      permute(fc_rest, order, nt);
+      permute(ext_rest, order, nt);
+      permute(load_limit2, order, nt);
+      permute(fw, order, nt);
       permute(fc, order, nt);
       permute(tc, order, nt);
     }
@@ -331,9 +369,9 @@ void EngineFor<Law>::rebuild() {
   build_pairs(grid, x, r, skin, nt, pairs);
   const std::size_t np = pairs.size();
   xi.assign(np, Vec3{});
-  if (n_asleep > 0) {
-    // A sleeping first particle's pairs are not evaluated: those with an awake partner are
-    // apart (else it would have woken), so their force is zero.
+  if (held) {
+    // Pairs of two sleeping particles get their held force back below; the others are
+    // evaluated before they are read (their first particle is live).
     pf.assign(np, Vec3{});
     ptj.assign(np, Vec3{});
   } else {
@@ -348,107 +386,182 @@ void EngineFor<Law>::rebuild() {
     for (std::uint32_t q = carry_start[i]; q < carry_start[i + 1]; ++q)
       if (carry_partner[q] == j) {
         xi[p] = carry_xi[q];
+        if (held && asleep[i] && asleep[j]) pf[p] = carry_pf[q];
         break;
       }
   }
   x_build = x;
   ++builds;
+  if (held) {
+    mark_live();
+    ++held_version;
+  }
 }
 
 template <typename Law>
 void EngineFor<Law>::pair_forces(double dt_hist) {
-  const std::size_t n = x.size();
-  const std::uint32_t* row = pairs.row_start.data();
-  const std::uint32_t* second = pairs.second.data();
-  const bool any_asleep = n_asleep > 0;
+  if (n_asleep == 0) {
+    const std::size_t n = x.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (any_asleep && asleep[i]) continue;  // its pairs and forces are kept
-    const Vec3 x_i = x[i];
-    const double ri = r[i];
-    // Pass 1, branch-free: which of i's listed pairs touch (most rows hold < 16; longer
-    // rows are done in pieces). Clearing the force of every listed pair and the spring
-    // of those apart avoids an unpredictable branch per pair.
-    std::uint32_t touching[16];
-    Vec3 fi{}, ti{};
-    for (std::uint32_t from = row[i]; from < row[i + 1]; from += 16) {
-      const std::uint32_t to = std::min<std::uint32_t>(row[i + 1], from + 16);
-      unsigned count = 0;
-      for (std::uint32_t p = from; p < to; ++p) {
-        const std::uint32_t j = second[p];
-        const Vec3 d = x_i - x[j];
-        const double rs = ri + r[j];
-        const bool touch = dot(d, d) < rs * rs;
-        touching[count] = p;
-        count += touch ? 1u : 0u;
-        xi[p] *= touch ? 1.0 : 0.0;
-        pf[p] = Vec3{};
-        ptj[p] = Vec3{};
-      }
-      // Pass 2: the contact law on the touching pairs only.
-      for (unsigned k = 0; k < count; ++k) {
-        const std::uint32_t p = touching[k];
-        const std::uint32_t j = second[p];
-        const Vec3 d = x_i - x[j];
-        const double rs = ri + r[j];
-        const double dist = std::sqrt(dot(d, d));
-        const Vec3 nv = d * (1.0 / dist);
-        const double hd = 0.5 * (rs - dist);
-        // Contact point mid-overlap: lever arms r - delta/2 add up to the centre
-        // distance, so pair torques conserve angular momentum exactly.
-        const double ai = ri - hd, aj = r[j] - hd;
-        const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
-        const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-        const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
-        // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
-        const Vec3 nxt = cross(nv, f.tangential);
-        fi += f.total;
-        ti -= ai * nxt;
-        pf[p] = f.total;
-        ptj[p] = -aj * nxt;
-      }
-    }
-    fc[i] = fi;
-    tc[i] = ti;
+    for (std::size_t i = 0; i < n; ++i) awake_row(i, dt_hist);
+    return;
+  }
+  const std::size_t nl = live_list.size();
+#pragma omp parallel for num_threads(nt) schedule(static)
+  for (std::size_t k = 0; k < nl; ++k) {
+    const std::uint32_t i = live_list[k];
+    if (asleep[i]) asleep_row(i, dt_hist);
+    else awake_row(i, dt_hist);
   }
 }
 
 template <typename Law>
-void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
-  const std::size_t n = x.size();
-  const double h = 0.5 * dt;
-  const bool any_asleep = n_asleep > 0;
-  const bool watch = kick && sleep.enabled;
-#pragma omp parallel for num_threads(nt) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (any_asleep && asleep[i]) continue;
-    Vec3 f = fc[i], t = tc[i];  // i's own pairs (pair_forces)
-    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
-      const std::uint32_t p = pairs.rev_pair[k];
-      f -= pf[p];
-      t += ptj[p];
+inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
+  const std::uint32_t* row = pairs.row_start.data();
+  const std::uint32_t* second = pairs.second.data();
+  const Vec3 x_i = x[i];
+  const double ri = r[i];
+  // Pass 1, branch-free: which of i's listed pairs touch (most rows hold < 16; longer
+  // rows are done in pieces). Clearing the force of every listed pair and the spring
+  // of those apart avoids an unpredictable branch per pair.
+  std::uint32_t touching[16];
+  Vec3 fi{}, ti{};
+  for (std::uint32_t from = row[i]; from < row[i + 1]; from += 16) {
+    const std::uint32_t to = std::min<std::uint32_t>(row[i + 1], from + 16);
+    unsigned count = 0;
+    for (std::uint32_t p = from; p < to; ++p) {
+      const std::uint32_t j = second[p];
+      const Vec3 d = x_i - x[j];
+      const double rs = ri + r[j];
+      const bool touch = dot(d, d) < rs * rs;
+      touching[count] = p;
+      count += touch ? 1u : 0u;
+      xi[p] *= touch ? 1.0 : 0.0;
+      pf[p] = Vec3{};
+      ptj[p] = Vec3{};
     }
-    add_wall_forces(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis,
-                    dt_hist, f, t);
-    fc[i] = f;
-    tc[i] = t;
-    if (!kick) continue;
-    const Vec3 a = (f + f_ext[i]) * inv_m[i] + g;
-    if (drag) {
-      const double bh = h * beta[i] * inv_m[i];
-      v[i] = (v[i] + h * a + bh * u[i]) * (1.0 / (1.0 + bh));
-    } else {
-      v[i] += h * a;
-    }
-    w[i] += (h * inv_i[i]) * t;
-    if (watch) {
-      // Quiescent: slow, and the net force small against the weight (Sleep).
-      const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
-      const bool still = dot(v[i], v[i]) < speed2 && dot(w[i], w[i]) * (r[i] * r[i]) < speed2 &&
-                         dot(a_net, a_net) < accel2;
-      quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
+    // Pass 2: the contact law on the touching pairs only.
+    for (unsigned k = 0; k < count; ++k) {
+      const std::uint32_t p = touching[k];
+      const std::uint32_t j = second[p];
+      const Vec3 d = x_i - x[j];
+      const double rs = ri + r[j];
+      const double dist = std::sqrt(dot(d, d));
+      const Vec3 nv = d * (1.0 / dist);
+      const double hd = 0.5 * (rs - dist);
+      // Contact point mid-overlap: lever arms r - delta/2 add up to the centre
+      // distance, so pair torques conserve angular momentum exactly.
+      const double ai = ri - hd, aj = r[j] - hd;
+      const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
+      const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
+      const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
+      // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
+      const Vec3 nxt = cross(nv, f.tangential);
+      fi += f.total;
+      ti -= ai * nxt;
+      pf[p] = f.total;
+      ptj[p] = -aj * nxt;
     }
   }
+  fc[i] = fi;
+  tc[i] = ti;
+}
+
+// A sleeping particle's own pairs: those with a sleeping partner are held (force and
+// spring as they were); those with an awake partner are evaluated as usual (i at rest), so
+// the partner feels i as a fixed body and i's force shows the change. i's torque is held.
+template <typename Law>
+inline void EngineFor<Law>::asleep_row(std::size_t i, double dt_hist) {
+  const Vec3 x_i = x[i];
+  const double ri = r[i];
+  Vec3 fi{};
+  for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
+    const std::uint32_t j = pairs.second[p];
+    if (asleep[j]) {
+      fi += pf[p];
+      continue;
+    }
+    const Vec3 d = x_i - x[j];
+    const double rs = ri + r[j];
+    pf[p] = ptj[p] = Vec3{};
+    if (!(dot(d, d) < rs * rs)) {
+      xi[p] = Vec3{};
+      continue;
+    }
+    const double dist = std::sqrt(dot(d, d));
+    const Vec3 nv = d * (1.0 / dist);
+    const double hd = 0.5 * (rs - dist);
+    const double ai = ri - hd, aj = r[j] - hd;
+    const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
+    const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
+    const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
+    fi += f.total;
+    pf[p] = f.total;
+    ptj[p] = -aj * cross(nv, f.tangential);
+  }
+  fc[i] = fi;
+}
+
+template <typename Law>
+void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
+  const bool watch = kick && sleep.enabled;
+  if (n_asleep == 0) {
+    const std::size_t n = x.size();
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) awake_sum(i, dt_hist, kick, watch);
+    return;
+  }
+  const std::size_t nl = live_list.size();
+#pragma omp parallel for num_threads(nt) schedule(static)
+  for (std::size_t k = 0; k < nl; ++k) {
+    const std::uint32_t i = live_list[k];
+    if (asleep[i]) asleep_sum(i);
+    else awake_sum(i, dt_hist, kick, watch);
+  }
+}
+
+template <typename Law>
+inline void EngineFor<Law>::awake_sum(std::size_t i, double dt_hist, bool kick, bool watch) {
+  const double h = 0.5 * dt;
+  Vec3 f = fc[i], t = tc[i];  // i's own pairs (pair_forces)
+  for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
+    const std::uint32_t p = pairs.rev_pair[k];
+    f -= pf[p];
+    t += ptj[p];
+  }
+  const Vec3 f_pairs = f;
+  add_wall_forces(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis, dt_hist,
+                  f, t);
+  fc[i] = f;
+  tc[i] = t;
+  if (!kick) return;
+  const Vec3 a = (f + f_ext[i]) * inv_m[i] + g;
+  if (drag) {
+    const double bh = h * beta[i] * inv_m[i];
+    v[i] = (v[i] + h * a + bh * u[i]) * (1.0 / (1.0 + bh));
+  } else {
+    v[i] += h * a;
+  }
+  w[i] += (h * inv_i[i]) * t;
+  if (watch) {
+    // Quiescent: slow, and the net force small against the weight (Sleep).
+    fw[i] = f - f_pairs;
+    const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
+    const bool still = dot(v[i], v[i]) < speed2 && dot(w[i], w[i]) * (r[i] * r[i]) < speed2 &&
+                       dot(a_net, a_net) < accel2;
+    quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
+  }
+}
+
+// A sleeping particle's force now: its pairs (held or evaluated) and its held wall force.
+// It is marked to wake when that, with the external force, has moved from the one it fell
+// asleep under by more than the tolerance.
+template <typename Law>
+inline void EngineFor<Law>::asleep_sum(std::size_t i) {
+  Vec3 f = fc[i];
+  for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) f -= pf[pairs.rev_pair[k]];
+  fc[i] = f + fw[i];
+  wake[i] = force_moved(i) ? 1 : 0;
 }
 
 template <typename Law>
@@ -472,13 +585,8 @@ double EngineFor<Law>::elastic_energy(int threads) const {
 }
 
 double SolverState::kick_drift() {
-  const std::size_t n = x.size();
   const double h = 0.5 * dt;
-  double moved2 = 0.0;
-  const bool any_asleep = n_asleep > 0;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (any_asleep && asleep[i]) continue;  // held at rest
+  auto move = [&](std::size_t i) {
     Vec3 a = (fc[i] + f_ext[i]) * inv_m[i] + g;
     if (drag) a += (beta[i] * inv_m[i]) * (u[i] - v[i]);
     v[i] += h * a;
@@ -487,116 +595,138 @@ double SolverState::kick_drift() {
     vp[i] = v[i] + h * a;
     wp[i] = w[i] + (h * inv_i[i]) * tc[i];
     const Vec3 d = x[i] - x_build[i];
-    moved2 = std::max(moved2, dot(d, d));
+    return dot(d, d);
+  };
+  double moved2 = 0.0;
+  if (n_asleep == 0) {
+    const std::size_t n = x.size();
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
+    for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, move(i));
+  } else {  // the sleeping are held at rest
+    const std::size_t nl = live_list.size();
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
+    for (std::size_t k = 0; k < nl; ++k)
+      if (!asleep[live_list[k]]) moved2 = std::max(moved2, move(live_list[k]));
   }
   return moved2;
 }
 
-// Sleeping. An island is a connected group of the graph whose edges are the touching
-// pairs (walls do not link). Every pair that touches joins two awake or two sleeping
-// particles: wake_touched() runs after each drift, before the forces, and wakes the whole
-// island of a sleeping particle that an awake one touches, so no awake particle ever feels
-// a frozen neighbour. Labels are particle ids (stable across rebuilds); every pass fixes
-// its order, so sleeping is as independent of the thread count as the rest.
+// Sleeping (Params::sleep). A particle falls asleep on its own, once it has been
+// quiescent for the window: slow, and the net force on it (contacts, walls, gravity, gas)
+// below sleep.force of its weight. Asleep, it is held at rest: not integrated, its pairs
+// with sleeping partners and its wall contacts held as they were. Its pairs with awake
+// partners are still evaluated every step (with it at rest), so an awake particle meets it
+// as a fixed body, and its force is summed again from its pairs. It wakes, with the
+// sleeping particles it touches, as soon as its external force has moved by more than
+// wake_force of its weight, or its contact force by more than wake_force of its load (the
+// larger of its weight and the sum of its contact forces' magnitudes when it fell asleep),
+// from those it fell asleep under.
+//
+// Why this is safe: a sleeping particle is never held against more than (sleep.force +
+// wake_force) of its weight from outside, nor against a change of its contacts above
+// wake_force of what they carry, however its neighbours move. A contact force change of a
+// fraction f of the load L moves the particle by f L / k_n, i.e. f of its overlap: holding
+// it instead changes positions (and so the porosity the gas sees) by at most wake_force of
+// an overlap (about 1e-7 m at the base of the 6 mm bed). Measured against the load, not the
+// weight, a grain at the base of a bed that carries 30 weights is not woken by the
+// nanometre creep of its neighbours. Waking whole islands of the contact graph instead
+// (Box2D's rule) would keep a whole bed awake for the few rattlers that never settle.
+//
+// A sleeping particle with no awake listed partner costs nothing; only the live ones
+// (awake, or asleep beside an awake one) are visited, and a step in which all sleep is
+// skipped. Every pass fixes its order, so sleeping is as independent of the thread count as
+// the rest.
 
 void SolverState::wake_on_forces() {
   if (n_asleep == 0) return;
   const std::size_t n = x.size();
   bool any = false;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!asleep[i]) continue;
-    const Vec3 d = rest_force(i) - f_rest[i];
-    const double limit = sleep.wake_force * m[i];
-    if (dot(d, d) > limit * limit * g2) {
-      wake_flag[island[i]] = 1;
-      any = true;
-    }
+    wake[i] = asleep[i] && force_moved(i) ? 1 : 0;
+    any = any || wake[i];
   }
-  if (any) wake_flagged();
+  if (any) wake_marked();
 }
 
-void SolverState::wake_touched() {
+void SolverState::wake_marked() {
   const std::size_t n = x.size();
-  int any = 0;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(| : any)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (asleep[i]) continue;
-    auto look = [&](std::uint32_t j) {
-      if (!asleep[j]) return;
-      const Vec3 d = x[i] - x[j];
-      const double rs = r[i] + r[j];
-      if (dot(d, d) < rs * rs) {
-#pragma omp atomic write
-        wake_flag[island[j]] = 1;
-        any = 1;
-      }
-    };
-    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) look(pairs.second[p]);
-    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
-      look(pairs.first[pairs.rev_pair[k]]);
-  }
-  if (any) wake_flagged();
-}
-
-void SolverState::wake_flagged() {
-  const std::size_t n = x.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!asleep[i] || !wake_flag[island[i]]) continue;
-    if (wake_flag[island[i]] == 1) ++sleep_stats.islands_woken;
-    wake_flag[island[i]] = 2;
+  auto rouse = [&](std::uint32_t i) {
+    if (!asleep[i]) return;
     asleep[i] = 0;
     quiet[i] = 0;
     --n_asleep;
+    ++sleep_stats.wakes;
+    live[i] = 1;
+    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) live[pairs.second[p]] = 1;
+    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
+      live[pairs.first[pairs.rev_pair[k]]] = 1;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!wake[i]) continue;
+    wake[i] = 0;
+    if (!asleep[i]) continue;
+    // i and the sleeping particles it touches (their held contact with i is about to move).
+    rouse(static_cast<std::uint32_t>(i));
+    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p)
+      if (touching(p)) rouse(pairs.second[p]);
+    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
+      if (touching(pairs.rev_pair[k])) rouse(pairs.first[pairs.rev_pair[k]]);
   }
-  for (std::size_t i = 0; i < n; ++i) wake_flag[i] = 0;
+  live_dirty = true;
   ++revision;
+  ++held_version;
 }
 
 void SolverState::fall_asleep() {
   const std::size_t n = x.size();
-  bool any = false;
-  for (std::size_t i = 0; i < n && !any; ++i) any = !asleep[i] && quiet[i] >= sleep_window;
-  if (!any) return;
-  // Islands of the awake particles: union-find, each root the lowest slot of its island.
-  uf.resize(n);
-  for (std::size_t i = 0; i < n; ++i) uf[i] = static_cast<std::uint32_t>(i);
-  auto find = [&](std::uint32_t a) {
-    while (uf[a] != a) a = uf[a] = uf[uf[a]];
-    return a;
-  };
+  std::size_t fell = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (asleep[i] || quiet[i] < sleep_window) continue;
+    asleep[i] = 1;
+    ++fell;
+    v[i] = w[i] = vp[i] = wp[i] = Vec3{};
+    fc_rest[i] = fc[i];
+    ext_rest[i] = rest_force(i);
+    // Its load: the weight, or the contact forces it carries if more.
+    double load = norm(fw[i]);
+    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) load += norm(pf[p]);
+    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
+      load += norm(pf[pairs.rev_pair[k]]);
+    load = std::max(load, m[i] * std::sqrt(g2));
+    load_limit2[i] = sleep.wake_force * sleep.wake_force * load * load;
+  }
+  if (fell == 0) return;
+  n_asleep += fell;
+  sleep_stats.sleeps += fell;
+  mark_live();
+  ++revision;
+  ++held_version;
+}
+
+void SolverState::mark_live() {
+  const std::size_t n = x.size();
+  for (std::size_t i = 0; i < n; ++i) live[i] = asleep[i] ? 0 : 1;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const std::uint32_t i = pairs.first[p], j = pairs.second[p];
-    if (asleep[i] || asleep[j] || !touching(p)) continue;
-    const std::uint32_t a = find(i), b = find(j);
-    if (a != b) uf[std::max(a, b)] = std::min(a, b);
+    if (asleep[i] != asleep[j]) live[i] = live[j] = 1;
   }
-  // An island sleeps when all its members are quiescent; its label is its lowest id.
-  // (wake_flag is all zero here and serves as the per-root "not quiet" mark; island[] of
-  // awake particles as the per-root lowest id.)
-  for (std::size_t i = 0; i < n; ++i)
-    if (!asleep[i]) island[i] = std::numeric_limits<std::uint32_t>::max();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (asleep[i]) continue;
-    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
-    if (quiet[i] < sleep_window) wake_flag[root] = 1;
-    island[root] = std::min(island[root], id[i]);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (asleep[i]) continue;
-    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
-    if (wake_flag[root]) continue;
-    if (root == i) ++sleep_stats.islands_slept;
-    island[i] = island[root];
-    asleep[i] = 1;
-    ++n_asleep;
-    v[i] = w[i] = vp[i] = wp[i] = Vec3{};
-    f_rest[i] = rest_force(i);
-  }
-  for (std::size_t i = 0; i < n; ++i) wake_flag[i] = 0;
-  ++revision;
+  live_dirty = true;
+}
+
+void SolverState::build_live_list() {
+  live_list.clear();
+  for (std::size_t i = 0; i < live.size(); ++i)
+    if (live[i]) live_list.push_back(static_cast<std::uint32_t>(i));
+  live_dirty = false;
 }
 
 void SolverState::after_step() {
+  if (n_asleep > 0) {
+    // Wake those whose force moved (marked by sum_forces), in slot order.
+    bool any = false;
+    for (std::uint32_t i : live_list) any = any || wake[i];
+    if (any) wake_marked();
+  }
   if (n_asleep < x.size()) ++revision;
   sleep_stats.particle_steps_slept += n_asleep;
   if (++since_check >= check_every) {
@@ -673,16 +803,20 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
   if (params_.sleep.enabled) {
     const Sleep& z = params_.sleep;
     s.sleep = z;
-    s.g2 = dot(s.g, s.g);
+    const double g2 = s.g2 = dot(s.g, s.g);
     s.speed2 = z.speed * z.speed;
-    s.accel2 = z.force * z.force * s.g2;
+    s.accel2 = z.force * z.force * g2;
+    s.wake2 = z.wake_force * z.wake_force * g2;
     s.sleep_window = static_cast<std::uint32_t>(std::max(1.0, std::ceil(z.time / s.dt)));
     s.check_every = std::max<Tick>(1, s.sleep_window / 4);
     s.asleep.assign(n, 0);
+    s.live.assign(n, 1);
+    s.wake.assign(n, 0);
     s.quiet.assign(n, 0);
-    s.island.assign(n, 0);
-    s.f_rest.assign(n, Vec3{});
-    s.wake_flag.assign(n, 0);
+    s.fc_rest.assign(n, Vec3{});
+    s.ext_rest.assign(n, Vec3{});
+    s.load_limit2.assign(n, 0.0);
+    s.fw.assign(n, Vec3{});
   }
   s.start();
 }
@@ -796,29 +930,69 @@ std::vector<int> Solver::contact_counts() const {
   return count;
 }
 
-Diagnostics Solver::diagnostics() const {
+Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   const LawEngine& s = *impl_->engine;
   const int nt = thread_count(params_, n_);
-  Diagnostics d;
-  d.kinetic_energy = ordered_sum(n_, nt, [&](std::size_t i) {
-    return 0.5 * s.m[i] * dot(s.v[i], s.v[i]) +
-           0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
-  });
-  d.elastic_energy = s.elastic_energy(nt);
   const std::size_t np = s.pairs.size();
-  const double contacts = ordered_sum(np, nt, [&](std::size_t p) { return s.touching(p) ? 1.0 : 0.0; });
-  d.mean_contacts = n_ > 0 ? 2.0 * contacts / static_cast<double>(n_) : 0.0;
-  double worst = 0.0;  // max is order-independent
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
-  for (std::size_t p = 0; p < np; ++p)
-    if (s.touching(p))
-      worst = std::max(worst, s.overlap(p) / (s.r[s.pairs.first[p]] + s.r[s.pairs.second[p]]));
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
-  for (std::size_t i = 0; i < n_; ++i)
+  auto pair_ratio = [&](std::size_t p) {
+    return s.overlap(p) / (s.r[s.pairs.first[p]] + s.r[s.pairs.second[p]]);
+  };
+  auto wall_ratio = [&](std::size_t i) {
+    double worst = 0.0;
     for (int a = 0; a < 3; ++a) {
       double delta = 0.0, sign = 0.0;
       if (s.walls.touch(a, s.x[i], s.r[i], delta, sign)) worst = std::max(worst, delta / (2.0 * s.r[i]));
     }
+    return worst;
+  };
+  auto kinetic = [&](std::size_t i) {
+    return 0.5 * s.m[i] * dot(s.v[i], s.v[i]) +
+           0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
+  };
+  Diagnostics d;
+  if (with_elastic_energy) d.elastic_energy = s.elastic_energy(nt);
+  double worst = 0.0;  // max is order-independent
+  if (s.n_asleep == 0) {
+    d.kinetic_energy = ordered_sum(n_, nt, kinetic);
+    const double contacts = ordered_sum(np, nt, [&](std::size_t p) { return s.touching(p) ? 1.0 : 0.0; });
+    d.mean_contacts = n_ > 0 ? 2.0 * contacts / static_cast<double>(n_) : 0.0;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
+    for (std::size_t p = 0; p < np; ++p)
+      if (s.touching(p)) worst = std::max(worst, pair_ratio(p));
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
+    for (std::size_t i = 0; i < n_; ++i) worst = std::max(worst, wall_ratio(i));
+  } else {
+    // Held pairs and walls from the cache; the rest from the live particles (every pair
+    // with an awake member is in the row of a live particle). The sleeping have no speed.
+    if (s.held_cached != s.held_version) {
+      std::size_t count = 0;
+      double held = 0.0;
+      for (std::size_t p = 0; p < np; ++p)
+        if (s.asleep[s.pairs.first[p]] && s.asleep[s.pairs.second[p]] && s.touching(p)) {
+          ++count;
+          held = std::max(held, pair_ratio(p));
+        }
+      for (std::size_t i = 0; i < n_; ++i)
+        if (s.asleep[i]) held = std::max(held, wall_ratio(i));
+      s.held_contacts = count;
+      s.held_worst = held;
+      s.held_cached = s.held_version;
+    }
+    d.kinetic_energy = ordered_sum(n_, nt, [&](std::size_t i) { return s.asleep[i] ? 0.0 : kinetic(i); });
+    std::size_t contacts = s.held_contacts;
+    worst = s.held_worst;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst) reduction(+ : contacts)
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!s.live[i]) continue;
+      if (!s.asleep[i]) worst = std::max(worst, wall_ratio(i));
+      for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
+        if (!(s.asleep[i] && s.asleep[s.pairs.second[p]]) && s.touching(p)) {
+          ++contacts;
+          worst = std::max(worst, pair_ratio(p));
+        }
+    }
+    d.mean_contacts = n_ > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n_) : 0.0;
+  }
   d.max_overlap_ratio = worst;
   d.bed_height = surface_height(s.x, s.r, s.box, 2.0 * s.r_max);
   return d;

@@ -46,13 +46,16 @@ struct Walls {
   bool enabled[6] = {true, true, true, true, true, true};  ///< x-, x+, y-, y+, z-, z+
 };
 
-/// Sleeping particles (run.skip.sleep*): a connected group of particles (an island of the
-/// contact graph, walls not linking) whose every member has stayed quiescent for `time`
-/// is put to sleep: held at rest, not integrated, its contact forces and tangential springs
-/// kept as they were. It wakes, as a whole, when an awake particle touches one of its
-/// members, or when the external force on a member at rest (set_external_forces plus the
-/// linearised drag's beta u) moves from the one it fell asleep under by more than
-/// `wake_force` times the member's weight. Needs gravity (the weight sets the force scale).
+/// Sleeping particles (run.skip.sleep*; solver.cpp, "Sleeping"): a particle that has stayed
+/// quiescent for `time` (speed and rim speed below `speed`, net force below `force` of its
+/// weight) is held at rest: not integrated, its contacts with other sleeping particles and
+/// walls held as they were (forces and tangential springs). Its contacts with awake
+/// particles are still evaluated, and it wakes, with the sleeping particles it touches, when
+/// the external force on it (set_external_forces, and the linearised drag's beta u at rest)
+/// has moved by more than `wake_force` of its weight, or its contact force by more than
+/// `wake_force` of its load (its weight, or the sum of its contact forces when it carries
+/// more: a grain deep in a bed), from those it fell asleep under. Needs gravity (the weight
+/// sets the force scale).
 struct Sleep {
   bool enabled = false;      ///< run.skip.sleep
   /// Quiescent: speed |v| and rim speed |w| r below this [m/s] (run.skip.sleep_speed) ...
@@ -62,18 +65,18 @@ struct Sleep {
   double force = 0.02;
   /// ... at every step for this long [s] (run.skip.sleep_time).
   double time = 5.0e-3;
-  /// A sleeping particle's external force may drift this fraction of its weight [-] before
-  /// its island wakes (run.skip.wake_force).
+  /// A sleeping particle's external force may move this fraction of its weight, and its
+  /// contact force this fraction of its load, before it wakes [-] (run.skip.wake_force).
   double wake_force = 0.01;
 };
 
 /// What sleeping saved so far (Solver::sleep_stats).
 struct SleepStats {
-  std::size_t asleep = 0;                ///< particles asleep now
+  std::size_t asleep = 0;                  ///< particles asleep now
   std::uint64_t particle_steps_slept = 0;  ///< particle-steps not integrated
-  std::uint64_t islands_slept = 0;       ///< islands put to sleep
-  std::uint64_t islands_woken = 0;       ///< islands woken
-  std::uint64_t steps_all_asleep = 0;    ///< steps in which no particle moved
+  std::uint64_t sleeps = 0;                ///< times a particle fell asleep
+  std::uint64_t wakes = 0;                 ///< times a particle woke
+  std::uint64_t steps_all_asleep = 0;      ///< steps in which no particle moved
 };
 
 /// Everything the solver needs besides the particles.
@@ -208,8 +211,9 @@ class Solver {
   std::vector<double> masses() const;
   /// Particle-particle contacts of each particle, by id (walls excluded).
   std::vector<int> contact_counts() const;
-  /// Bulk diagnostics of the current state.
-  Diagnostics diagnostics() const;
+  /// Bulk diagnostics of the current state; `with_elastic_energy` = false leaves
+  /// elastic_energy at 0 and saves a pass over the contacts.
+  Diagnostics diagnostics(bool with_elastic_energy = true) const;
   /// Neighbour-list builds so far (the first one included); for benchmarks and tests.
   std::size_t neighbour_builds() const;
 

@@ -119,6 +119,50 @@ TEST(LinkMessages, StateAndFieldsDecodeIntoTheRunsStructs) {
   EXPECT_EQ(g.iterations, 9);
 }
 
+TEST(LinkMessages, APartialStateUpdatesOnlyTheChangedParticlesAndKeepsTheirOldState) {
+  DemState d;
+  d.position = {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}};
+  d.velocity = {{0, 0, 0}, {0, 0.5, 0}, {0, 0, 0}};
+  wire::State st;
+  st.set_partial(true);
+  st.add_changed(1);
+  for (double v : {2.0, 2.5, 2.0}) st.add_position(v);
+  for (double v : {0.0, 0.0, 0.0}) st.add_velocity(v);  // fell asleep
+  st.set_mean_contacts(5.5);
+  st.mutable_sleep()->set_asleep(3);
+  messages::take_state(st, 3, false, "dem", d);
+  EXPECT_TRUE(d.partial);
+  EXPECT_FALSE(d.unchanged());
+  EXPECT_EQ(d.changed, (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(d.position[1], (Vec3{2, 2.5, 2}));
+  EXPECT_EQ(d.velocity[1], (Vec3{}));
+  EXPECT_EQ(d.position[0], (Vec3{1, 1, 1}));  // the others as they were
+  EXPECT_EQ(d.changed_from_position[0], (Vec3{2, 2, 2}));
+  EXPECT_EQ(d.changed_from_velocity[0], (Vec3{0, 0.5, 0}));
+  EXPECT_EQ(d.mean_contacts, 5.5);  // the bulk figures always come
+  EXPECT_EQ(d.sleep.asleep, 3);
+  // Nothing changed: no arrays at all.
+  wire::State none;
+  none.set_partial(true);
+  messages::take_state(none, 3, false, "dem", d);
+  EXPECT_TRUE(d.unchanged());
+  EXPECT_EQ(d.position[1], (Vec3{2, 2.5, 2}));
+  // Ids out of order or out of range, or a partial answer to Setup, are refused.
+  wire::State bad = st;
+  bad.set_changed(0, 3);
+  EXPECT_THROW(messages::take_state(bad, 3, false, "dem", d), RunError);
+  EXPECT_THROW(messages::take_state(st, 3, true, "dem", d), RunError);
+  // A held gas answer leaves the fields as they were.
+  GasState g;
+  g.velocity = {{0, 1, 0}};
+  wire::Fields held;
+  held.set_held(true);
+  messages::take_fields(held, 1, "fluid", g);
+  EXPECT_TRUE(g.held);
+  EXPECT_EQ(g.velocity[0], (Vec3{0, 1, 0}));
+  EXPECT_EQ(g.iterations, 0);
+}
+
 TEST(LinkMessages, TheDemsStepMustFillTheCouplingInterval) {
   wire::DemStep s;
   s.set_time_step(1e-3 / 83);

@@ -3,6 +3,8 @@
 // exactness of the serial exchange.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 #include <vector>
 
@@ -30,9 +32,14 @@ class FakeDem final : public DemPeer {
     log_.push_back("dem.advance@" + std::to_string(from) + "-" + std::to_string(until) +
                    (spin ? "+spin" : ""));
   }
-  void await_state(Tick tick, DemState&) override {
+  void await_state(Tick tick, DemState& into) override {
     log_.push_back("dem.await@" + std::to_string(tick));
+    if (asleep) {  // a sleeping bed: a partial answer in which nothing moved
+      into.partial = true;
+      into.changed.clear();
+    }
   }
+  bool asleep = false;
   std::vector<Vec3> force;
   std::vector<double> beta;
 
@@ -51,10 +58,14 @@ class FakeFluid final : public FluidPeer {
   void advance(Tick from, Tick until) override {
     log_.push_back("fluid.advance@" + std::to_string(from) + "-" + std::to_string(until));
   }
+  void hold(Tick from, Tick until) override {
+    log_.push_back("fluid.hold@" + std::to_string(from) + "-" + std::to_string(until));
+  }
   void await_fields(Tick tick, GasState& into) override {
     log_.push_back("fluid.await@" + std::to_string(tick));
-    for (Vec3& u : into.velocity) u = {0.0, 0.1 * static_cast<double>(tick), 0.0};
+    for (Vec3& u : into.velocity) u = {0.0, steady ? 1.0 : 0.1 * static_cast<double>(tick), 0.0};
   }
+  bool steady = false;  ///< a gas at 1 m/s from its first step on
   std::vector<double> beta_cells;
 
  private:
@@ -70,7 +81,7 @@ struct Rig {
   FakeDem dem{log};
   FakeFluid fluid{log};
   std::unique_ptr<CouplingScheme> make(const std::string& name) {
-    return make_scheme(name, SchemeParts{dem, &fluid, &interphase});
+    return make_scheme(name, SchemeParts{dem, &fluid, &interphase, {}});
   }
 };
 
@@ -107,7 +118,7 @@ TEST(Schemes, LinearisedDragSendsBetaAndOnlyThePressureForce) {
   Rig r;
   r.scene = testing::small_scene({"coupling.linearised_drag=true"});
   Interphase interphase(r.scene, r.grid, 0.006);
-  make_scheme("serial", SchemeParts{r.dem, &r.fluid, &interphase})->step(10, false, r.state);
+  make_scheme("serial", SchemeParts{r.dem, &r.fluid, &interphase, {}})->step(10, false, r.state);
   ASSERT_EQ(r.dem.beta.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_GT(r.dem.beta[i], 0.0);
@@ -117,8 +128,72 @@ TEST(Schemes, LinearisedDragSendsBetaAndOnlyThePressureForce) {
 
 TEST(Schemes, DemOnlyAsksTheDemAloneAndPassesTheSpinRequest) {
   Rig r;
-  make_scheme("dem_only", SchemeParts{r.dem})->step(5, true, r.state);
+  make_scheme("dem_only", SchemeParts{r.dem, nullptr, nullptr, {}})->step(5, true, r.state);
   EXPECT_EQ(r.log, (Calls{"dem.advance@0-5+spin", "dem.await@5"}));
+}
+
+TEST(Schemes, TheGasIsHeldWhileItAndTheBedAreSteadyAndSolvedAgainAfterTheLongestHold) {
+  // A sleeping bed (partial answers, nothing moved) in a gas that reaches 1 m/s in its
+  // first step and stays there. The first two steps are solved (the first from still gas,
+  // the second to see that the gas no longer changes); then the gas is held for up to
+  // max_hold = 30 ticks, one step is solved to check it, and the hold resumes.
+  for (const char* name : {"serial", "parallel"}) {
+    Rig r;
+    r.dem.asleep = true;
+    r.fluid.steady = true;
+    SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
+    parts.hold = {true, 1e-5, 30, 1e-4, r.grid.nx, r.grid.ny, {}};
+    const auto scheme = make_scheme(name, parts);
+    std::vector<std::string> fluid_calls;
+    std::vector<Vec3> solved_forces;
+    for (Tick t = 0; t < 90; t += 10) {
+      r.log.clear();
+      scheme->step(t + 10, false, r.state);
+      r.state.tick = t + 10;
+      const bool held = std::find(r.log.begin(), r.log.end(), "fluid.hold@" + std::to_string(t) + "-" +
+                                                                std::to_string(t + 10)) != r.log.end();
+      const bool solved = std::find(r.log.begin(), r.log.end(), "fluid.advance@" + std::to_string(t) + "-" +
+                                                                  std::to_string(t + 10)) != r.log.end();
+      ASSERT_NE(held, solved) << name << " at " << t;
+      fluid_calls.push_back(held ? "hold" : "solve");
+      // A held step sends the forces of the last solved one, bit for bit (nothing moved).
+      if (held) EXPECT_EQ(r.dem.force, solved_forces) << name << " at " << t;
+      else solved_forces = r.dem.force;
+    }
+    EXPECT_EQ(fluid_calls, (std::vector<std::string>{"solve", "solve", "hold", "hold", "hold", "solve", "hold",
+                                                     "hold", "hold"}))
+        << name;
+    EXPECT_EQ(r.state.skipped.fluid_steps_held, 6u) << name;
+  }
+}
+
+TEST(Schemes, TheGasIsNotHeldWhileTheInflowChangesOrTheBedMoves) {
+  Rig r;
+  r.fluid.steady = true;
+  SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
+  // A ramp from t = 3 ms on (tick 30 at 1e-4 s a tick): no hold once it starts.
+  parts.hold = {true, 1e-5, 1000, 1e-4, r.grid.nx, r.grid.ny, {{0.0, 1.0}, {0.003, 1.0}, {0.01, 2.0}}};
+  r.dem.asleep = true;
+  const auto scheme = make_scheme("serial", parts);
+  std::vector<bool> held;
+  for (Tick t = 0; t < 60; t += 10) {
+    scheme->step(t + 10, false, r.state);
+    r.state.tick = t + 10;
+    held.push_back(r.state.skipped.fluid_steps_held > 0 && r.state.hold.held_since >= 0);
+  }
+  // Solved, solved (gas seen steady), held up to tick 30, then the ramp: solved from there.
+  EXPECT_EQ(held, (std::vector<bool>{false, false, true, false, false, false}));
+  // A bed that moves (full answers) is never held on.
+  Rig m;
+  m.fluid.steady = true;
+  SchemeParts moving{m.dem, &m.fluid, &m.interphase, {}};
+  moving.hold = {true, 1e-5, 1000, 1e-4, m.grid.nx, m.grid.ny, {}};
+  const auto other = make_scheme("serial", moving);
+  for (Tick t = 0; t < 50; t += 10) {
+    other->step(t + 10, false, m.state);
+    m.state.tick = t + 10;
+  }
+  EXPECT_EQ(m.state.skipped.fluid_steps_held, 0u);
 }
 
 TEST(Schemes, UnknownOrUnfitSchemesAreRefusedNamingTheKey) {
@@ -131,7 +206,7 @@ TEST(Schemes, UnknownOrUnfitSchemesAreRefusedNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("valid: dem_only, parallel, serial"), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(make_scheme("serial", SchemeParts{r.dem}), InputError);
+  EXPECT_THROW(make_scheme("serial", SchemeParts{r.dem, nullptr, nullptr, {}}), InputError);
 }
 
 }  // namespace

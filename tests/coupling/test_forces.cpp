@@ -135,6 +135,37 @@ TEST(Forces, MomentumBalanceToRoundOff) {
 
 // Drag and linearised form: F_d = beta_i (u_i - v_i) with u_i interpolated, beta_i the
 // coarse-grain beta at the interpolated porosity and slip.
+// While the gas is held, refresh() gives the particles that moved what exchange() and a
+// frozen forces() would give them now, bit for bit (the same operations on the same
+// inputs), and leaves every other particle's force as it was.
+TEST(Forces, RefreshRecomputesOnlyTheChangedParticles) {
+  Scene st = random_setup(31, 1.0);
+  Mapper m(st.g, MappingParams{"smoothed", 0.0, 0.05}, 6e-3);
+  ForceModel held(st.g, drag_laws().make("di_felice", "f"), kAir, Vec3{0, -9.81, 0});
+  ForceModel fresh(st.g, drag_laws().make("di_felice", "f"), kAir, Vec3{0, -9.81, 0});
+  held.compute(st.bed.view(), m.map(st.bed.view()), GasFields{st.u, st.gradp});
+  const std::vector<Vec3> before = held.last_forces().total;
+  std::vector<std::uint32_t> changed;
+  for (std::uint32_t i = 7; i < st.bed.x.size(); i += 97) {
+    changed.push_back(i);
+    st.bed.x[i].y = std::min(st.bed.x[i].y + 0.004, st.g.hi.y - 1e-3);
+    st.bed.v[i] = {0.0, 0.0, 0.0};
+  }
+  const CellFields& cells = m.map(st.bed.view());
+  const ParticleForces& a = held.refresh(st.bed.view(), changed, cells, GasFields{st.u, st.gradp});
+  const ParticleForces& b = fresh.compute(st.bed.view(), cells, GasFields{st.u, st.gradp});
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < st.bed.x.size(); ++i) {
+    if (k < changed.size() && changed[k] == i) {
+      EXPECT_EQ(a.total[i], b.total[i]) << i;
+      EXPECT_EQ(a.beta[i], b.beta[i]) << i;
+      ++k;
+    } else {
+      EXPECT_EQ(a.total[i], before[i]) << i;
+    }
+  }
+}
+
 TEST(Forces, DragIsLawAtInterpolatedState) {
   Scene st = random_setup(5, 2.0);
   Mapper m(st.g, MappingParams{"divided", 0.0, 0.05});

@@ -1,7 +1,9 @@
 // Particles to grid: conservation, a lattice of known packing, the floor counter, walls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <numbers>
 #include <string>
 
@@ -170,6 +172,53 @@ TEST(Mapping, SolidVelocityIsVolumeWeighted) {
   const Vec3 us = m.map(b.view()).solid_velocity[g.index(5, 15, 5)];
   EXPECT_NEAR(us.x, 1.0 / 9.0, 1e-15);
   EXPECT_NEAR(us.y, 8.0 / 9.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace cgc::coupling
+
+namespace cgc::coupling {
+namespace {
+
+// Mapper::update after a few particles moved equals a fresh map() of the new state, to
+// round-off: the moved ones' old share taken out and the new one put in. Tolerance 1e-12
+// of a particle volume per cell (each cell sums ~10 terms and loses a few ulps of the
+// cell's solid volume, at most ~1e-7 m^3, when a share is taken out again).
+TEST(Mapping, UpdateOfTheMovedParticlesEqualsAFreshMap) {
+  const Grid g = testing::paper_grid();
+  for (const char* scheme : kSchemes) {
+    Bed b = testing::random_bed(g, 3000, 6e-3, 6e-3, 21);
+    Mapper incremental(g, MappingParams{scheme, 0.0, 0.01}, 6e-3), fresh(g, MappingParams{scheme, 0.0, 0.01}, 6e-3);
+    incremental.map(b.view());
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int round = 0; round < 20; ++round) {
+      // 50 particles move by up to a cell and change speed (some stay where they are).
+      std::vector<std::uint32_t> moved;
+      std::vector<Vec3> from_x, from_v;
+      for (std::uint32_t i = static_cast<std::uint32_t>(round); i < 3000; i += 60) {
+        moved.push_back(i);
+        from_x.push_back(b.x[i]);
+        from_v.push_back(b.v[i]);
+        for (int a = 0; a < 3; ++a) {
+          const double lo = g.lo[a] + 1e-3, hi = g.hi[a] - 1e-3;
+          b.x[i][a] = std::clamp(b.x[i][a] + 0.01 * u(rng), lo, hi);
+          b.v[i][a] = i % 3 == 0 ? 0.0 : u(rng);
+        }
+      }
+      const CellFields& a = incremental.update(b.view(), moved, from_x, from_v);
+      const CellFields& f = fresh.map(b.view());
+      const double tol = 1e-12 * 4.0 / 3.0 * kPi * 27e-9;
+      for (std::size_t c = 0; c < g.cells(); ++c) {
+        ASSERT_NEAR(a.solid_volume[c], f.solid_volume[c], tol) << scheme << " round " << round << " cell " << c;
+        ASSERT_NEAR(a.porosity[c], f.porosity[c], tol / g.cell_volume()) << scheme << " cell " << c;
+        for (int k = 0; k < 3; ++k)
+          ASSERT_NEAR(a.solid_velocity[c][k] * a.solid_volume[c], f.solid_velocity[c][k] * f.solid_volume[c], tol)
+              << scheme << " cell " << c;
+      }
+      EXPECT_EQ(a.floor_hits, f.floor_hits);
+    }
+  }
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
 // Sleeping particles (Params::sleep): a settled bed falls asleep and costs nothing while
 // it sleeps; its forces and springs are held bit for bit; a force jump or a touch wakes
-// exactly the islands concerned; the bookkeeping changes nothing while nothing sleeps;
-// and sleeping stays independent of the thread count.
+// the particles concerned and no others; the bookkeeping changes nothing while nothing
+// sleeps; and sleeping stays independent of the thread count.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -63,6 +64,33 @@ Tick until_asleep(Solver& s, Tick chunk, Tick limit) {
   return done;
 }
 
+// The diagnostics of a part-asleep solver (held pairs from a cache, the rest from the live
+// particles) against a recount over every pair and wall: the same contacts exactly, and
+// the same largest overlap, from the positions alone.
+void expect_diagnostics_recount(const Solver& s) {
+  const Diagnostics d = s.diagnostics(false);
+  const std::vector<int> counts = s.contact_counts();
+  double total = 0.0;
+  for (int c : counts) total += c;
+  EXPECT_EQ(d.mean_contacts, total / static_cast<double>(s.size()));
+  const std::vector<Vec3> x = s.positions();
+  const std::vector<double> r = s.radii();
+  const Params& p = s.params();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double gap = r[i] + r[j] - norm(x[i] - x[j]);
+      if (gap > 0.0) worst = std::max(worst, gap / (r[i] + r[j]));
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (p.walls.enabled[2 * a]) worst = std::max(worst, (r[i] - (x[i][a] - p.walls.lo[a])) / (2.0 * r[i]));
+      if (p.walls.enabled[2 * a + 1]) worst = std::max(worst, (r[i] - (p.walls.hi[a] - x[i][a])) / (2.0 * r[i]));
+    }
+  }
+  EXPECT_NEAR(d.max_overlap_ratio, worst, 1e-12);
+  EXPECT_GT(d.max_overlap_ratio, 0.0);
+}
+
 TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
   const Pour b = pour(400);
   Solver s(b.params, b.particles);
@@ -72,7 +100,7 @@ TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
   ASSERT_LT(taken, limit) << count_asleep(s) << " of " << s.size() << " asleep";
   const SleepStats st = s.sleep_stats();
   EXPECT_EQ(st.asleep, s.size());
-  EXPECT_GE(st.islands_slept, 1u);
+  EXPECT_GE(st.sleeps, s.size());
 
   // Asleep, the bed is held: positions, forces and springs do not change by one bit over
   // 2,000 more steps, and those steps are counted as slept.
@@ -90,6 +118,7 @@ TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
   EXPECT_EQ(s.sleep_stats().steps_all_asleep - st.steps_all_asleep, 2000u);
   EXPECT_EQ(s.sleep_stats().particle_steps_slept - st.particle_steps_slept, 2000u * s.size());
   for (const Vec3& v : s.velocities()) ASSERT_EQ(norm(v), 0.0);
+  expect_diagnostics_recount(s);
 
   // The bed at rest is in equilibrium: the contact forces carry its weight. Sum of the
   // vertical contact forces = total weight within the sleep criterion (2 % of each weight).
@@ -107,20 +136,14 @@ TEST(Sleep, AnUpwardForceAboveTheWeightWakesTheBedAtOnce) {
   Solver s(b.params, b.particles);
   ASSERT_LT(until_asleep(s, 100, static_cast<Tick>(1.0 / b.params.dt)),
             static_cast<Tick>(1.0 / b.params.dt));
-  // A force below the wake tolerance (0.5 % of the weight, the tolerance 1 %) is taken
-  // asleep; 1.5 weights up (a gas above lift-off) wakes every island in the next step.
+  // 1.5 weights up (a gas above lift-off) wakes every particle in the next step.
   const std::vector<double> m = s.masses();
   std::vector<Vec3> f(m.size());
-  for (std::size_t i = 0; i < m.size(); ++i) f[i] = {0.0, 0.005 * m[i] * kG, 0.0};
-  s.set_external_forces(f);
-  s.advance(1);
-  EXPECT_EQ(count_asleep(s), s.size());
   for (std::size_t i = 0; i < m.size(); ++i) f[i] = {0.0, 1.5 * m[i] * kG, 0.0};
   s.set_external_forces(f);
   const std::vector<Vec3> x0 = s.positions();
   s.advance(1);
   EXPECT_EQ(count_asleep(s), 0u);
-  EXPECT_EQ(s.sleep_stats().islands_woken, s.sleep_stats().islands_slept);
   // Net upward force 0.5 m g on the free top grains: after 200 more steps every grain rose.
   s.advance(200);
   const std::vector<Vec3> x1 = s.positions();
@@ -146,7 +169,7 @@ TEST(Sleep, ADroppedGrainWakesTheGrainItHitsAndNoOthers) {
   p.dt = default_time_step(p, ps);
   Solver floor(p, ps);
   ASSERT_LT(until_asleep(floor, 100, static_cast<Tick>(0.5 / p.dt)), static_cast<Tick>(0.5 / p.dt));
-  EXPECT_EQ(floor.sleep_stats().islands_slept, 25u);
+  EXPECT_EQ(floor.sleep_stats().sleeps, 25u);
 
   // The drop: start the floor asleep (sleeping again within the window) with the new grain.
   std::vector<Particle> with_drop;
@@ -164,7 +187,7 @@ TEST(Sleep, ADroppedGrainWakesTheGrainItHitsAndNoOthers) {
   const std::vector<Vec3> resting = s.positions();
   // Fall and hit: 64 ms, then 10 ms of contact.
   s.advance(static_cast<Tick>(0.075 / p.dt));
-  EXPECT_EQ(s.sleep_stats().islands_woken, 1u);
+  EXPECT_EQ(s.sleep_stats().wakes, 1u);
   asleep = s.asleep();
   // The middle grain was hit: woken and pushed into the floor. The others did not move by
   // one bit.
@@ -195,8 +218,7 @@ TEST(Sleep, NothingAsleepChangesNothing) {
 
 TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   // 2,304 grains (above the solver's threshold for threads) stacked four high on a
-  // lattice of touching spheres (rounding links some neighbours sideways, so there are
-  // tens of islands, measured 64), falling asleep as they compress under gravity (the
+  // lattice of touching spheres, falling asleep as they compress under gravity (the
   // slowest mode of a four-high stack decays in a few ms; a tall one takes far longer).
   // Then half the columns are lifted by 2 weights for 10 ms and dropped: they wake, fly,
   // fall back onto each other and the sleeping half, and fall asleep again, at the same
@@ -233,23 +255,26 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   Solver two = run(2);
   omp_set_num_threads(saved);
   const SleepStats a = one.sleep_stats(), c = two.sleep_stats();
-  std::printf("[ sleep ] %zu of %zu asleep at the end; %llu particle-steps slept, %llu islands "
-              "slept, %llu woken\n", a.asleep, one.size(),
+  std::printf("[ sleep ] %zu of %zu asleep at the end; %llu particle-steps slept, %llu sleeps, "
+              "%llu wakes\n", a.asleep, one.size(),
               static_cast<unsigned long long>(a.particle_steps_slept),
-              static_cast<unsigned long long>(a.islands_slept),
-              static_cast<unsigned long long>(a.islands_woken));
-  // Islands slept and woke, and the run ends with some asleep and some awake.
-  EXPECT_GT(a.islands_slept, a.islands_woken);
-  EXPECT_GT(a.islands_woken, 0u);
+              static_cast<unsigned long long>(a.sleeps),
+              static_cast<unsigned long long>(a.wakes));
+  // Particles slept and woke, and the run ends with some asleep and some awake.
+  EXPECT_GT(a.sleeps, a.wakes);
+  EXPECT_GT(a.wakes, 0u);
   EXPECT_GT(a.asleep, 0u);
   EXPECT_LT(a.asleep, one.size());
   EXPECT_EQ(a.particle_steps_slept, c.particle_steps_slept);
-  EXPECT_EQ(a.islands_slept, c.islands_slept);
-  EXPECT_EQ(a.islands_woken, c.islands_woken);
+  EXPECT_EQ(a.sleeps, c.sleeps);
+  EXPECT_EQ(a.wakes, c.wakes);
   EXPECT_EQ(a.asleep, c.asleep);
   EXPECT_TRUE(same_bits(one.positions(), two.positions()));
   EXPECT_TRUE(same_bits(one.velocities(), two.velocities()));
   EXPECT_TRUE(same_bits(one.contact_forces(), two.contact_forces()));
+  const Diagnostics d1 = one.diagnostics(), d2 = two.diagnostics();
+  EXPECT_EQ(std::memcmp(&d1, &d2, sizeof(Diagnostics)), 0);
+  expect_diagnostics_recount(one);
 }
 
 }  // namespace

@@ -88,6 +88,35 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     EXPECT_NE(early.find("\"precision_reached\": true"), std::string::npos) << early;
     EXPECT_NEAR(json_number(early, "mean", "bed_pressure_gradient") / json_number(full, "dpdy_mean"), 1.0, 0.005)
         << early;
+    // Skipping (run.skip): the bed falls asleep within about 0.1 s (its grains quiescent
+    // for 5 ms), so most of the run's particle-steps are slept, the DEM answers with the
+    // few grains that moved, and the gas is held while it and the bed are steady. The
+    // gradient stays within 0.5% of the run without skipping (the bound of the issue).
+    const std::string skip = run_bed(dir, "low_skip", 0.8, 0.3,
+                                     " --set run.skip.sleep=true --set run.skip.steady_gas=true");
+    EXPECT_NEAR(json_number(skip, "dpdy_mean") / json_number(full, "dpdy_mean"), 1.0, 0.005) << skip;
+    const double n = json_number(skip, "particles"), ticks = json_number(skip, "dem_steps");
+    const double steps = json_number(skip, "coupling_steps");
+    const double slept = json_number(skip, "particle_steps_slept", "skipped");
+    RecordProperty("slept_fraction", std::to_string(slept / (n * ticks)));
+    EXPECT_GT(slept, 0.5 * n * ticks) << skip;
+    EXPECT_LE(slept, n * ticks) << skip;
+    EXPECT_NEAR(json_number(skip, "slept_fraction", "skipped"), slept / (n * ticks), 1e-12) << skip;
+    EXPECT_GT(json_number(skip, "asleep_at_end", "skipped"), 0.9 * n) << skip;
+    const double partial = json_number(skip, "partial", "dem_answers");
+    EXPECT_GT(partial, 0.5 * steps) << skip;
+    EXPECT_LE(partial, steps) << skip;
+    EXPECT_LE(json_number(skip, "unchanged", "dem_answers"), partial) << skip;
+    EXPECT_LE(json_number(skip, "particles_not_sent", "dem_answers"), partial * n) << skip;
+    // Every partial answer but the last is mapped once, whole or in part, or not at all.
+    const double mapped = json_number(skip, "skipped", "mappings") + json_number(skip, "partial", "mappings");
+    EXPECT_LE(mapped, partial) << skip;
+    EXPECT_GE(mapped, partial - 1.0) << skip;
+    EXPECT_LE(json_number(skip, "fluid_steps_held", "skipped"), steps) << skip;
+    // Skipping off, nothing is skipped.
+    EXPECT_EQ(json_number(full, "particle_steps_slept", "skipped"), 0.0) << full;
+    EXPECT_EQ(json_number(full, "partial", "dem_answers"), 0.0) << full;
+    EXPECT_EQ(json_number(full, "fluid_steps_held", "skipped"), 0.0) << full;
     // A tolerance it cannot reach: the run goes to its end and says so, with status ok.
     const std::string never = run_bed(dir, "low_never", 0.8, 0.06,
                                       " --set 'run.stop_when={tolerance: 1.0e-12, window: 0.001}'");
