@@ -78,12 +78,41 @@ void DemService::accept(const Envelope& data) {
   if (!data.has_forces()) throw RunError("dem_service takes Forces, got " + plumbing::body_name(data));
   const cgcosim::wire::Forces& f = data.forces();
   const std::size_t n = solver_->size();
-  solver_->set_external_forces(plumbing::get_vec3(f.force(), n, "Forces.force"));
-  if (f.beta_size() > 0)
-    solver_->set_linearised_drag(plumbing::get_scalars(f.beta(), n, "Forces.beta"),
-                                 plumbing::get_vec3(f.gas_velocity(), n, "Forces.gas_velocity"));
-  else
-    solver_->set_linearised_drag({}, {});
+  const bool drag = f.beta_size() > 0;
+  if (f.partial()) {  // only the particles listed changed
+    if (force_.size() != n) throw RunError("a partial Forces before any full one");
+    if (drag != !beta_.empty()) throw RunError("a partial Forces must carry beta as the last full one did");
+    const auto& ids = f.changed();
+    const std::size_t m = static_cast<std::size_t>(ids.size());
+    for (std::size_t k = 0; k < m; ++k)
+      if (ids[static_cast<int>(k)] >= n || (k > 0 && ids[static_cast<int>(k)] <= ids[static_cast<int>(k - 1)]))
+        throw RunError("Forces.changed must hold ascending particle ids below " + std::to_string(n));
+    const std::vector<Vec3> force = plumbing::get_vec3(f.force(), m, "Forces.force");
+    std::vector<double> beta;
+    std::vector<Vec3> u;
+    if (drag) {
+      beta = plumbing::get_scalars(f.beta(), m, "Forces.beta");
+      u = plumbing::get_vec3(f.gas_velocity(), m, "Forces.gas_velocity");
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t i = ids[static_cast<int>(k)];
+      force_[i] = force[k];
+      if (drag) {
+        beta_[i] = beta[k];
+        gas_velocity_[i] = u[k];
+      }
+    }
+  } else {
+    force_ = plumbing::get_vec3(f.force(), n, "Forces.force");
+    beta_.clear();
+    gas_velocity_.clear();
+    if (drag) {
+      beta_ = plumbing::get_scalars(f.beta(), n, "Forces.beta");
+      gas_velocity_ = plumbing::get_vec3(f.gas_velocity(), n, "Forces.gas_velocity");
+    }
+  }
+  solver_->set_external_forces(force_);
+  solver_->set_linearised_drag(beta_, gas_velocity_);
 }
 
 void DemService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {

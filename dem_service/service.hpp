@@ -34,6 +34,9 @@ class DemService final : public plumbing::ServiceHandler {
   /// The bulk figures of State.
   void fill_bulk(cgcosim::wire::State& state) const;
   std::vector<double> radius_;
+  /// The last forces by particle id (a partial Forces updates some of them).
+  std::vector<Vec3> force_, gas_velocity_;
+  std::vector<double> beta_;
 };
 
 }  // namespace cgc::dem_service

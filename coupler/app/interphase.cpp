@@ -83,8 +83,8 @@ ForcesOut Interphase::forces(CouplerState& state, bool exact) {
     state.stats.worst_momentum_residual = std::max(state.stats.worst_momentum_residual,
                                                    force_model_->conservation().momentum_residual);
   state.costs.forces += since(t0);
-  if (linearised_) return {pf.pressure, pf.beta, pf.gas_velocity};
-  return {pf.total, {}, {}};
+  if (linearised_) return {pf.pressure, pf.beta, pf.gas_velocity, false, {}};
+  return {pf.total, {}, {}, false, {}};
 }
 
 ForcesOut Interphase::held_forces(CouplerState& state) {
@@ -92,10 +92,21 @@ ForcesOut Interphase::held_forces(CouplerState& state) {
   const coupling::ParticleForces& pf =
       force_model_->refresh(particle_set(state), state.particles.changed, *cells_,
                             {state.gas.velocity, state.gas.pressure_gradient});
-  state.skipped.forces_kept += state.particles.position.size() - state.particles.changed.size();
+  const std::vector<std::uint32_t>& changed = state.particles.changed;
+  state.skipped.forces_kept += state.particles.position.size() - changed.size();
+  held_force_.resize(changed.size());
+  held_beta_.resize(linearised_ ? changed.size() : 0);
+  held_gas_velocity_.resize(linearised_ ? changed.size() : 0);
+  for (std::size_t k = 0; k < changed.size(); ++k) {
+    const std::uint32_t i = changed[k];
+    held_force_[k] = linearised_ ? pf.pressure[i] : pf.total[i];
+    if (linearised_) {
+      held_beta_[k] = pf.beta[i];
+      held_gas_velocity_[k] = pf.gas_velocity[i];
+    }
+  }
   state.costs.forces += since(t0);
-  if (linearised_) return {pf.pressure, pf.beta, pf.gas_velocity};
-  return {pf.total, {}, {}};
+  return {held_force_, held_beta_, held_gas_velocity_, true, changed};
 }
 
 std::span<const Vec3> Interphase::last_force() const {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "app/scene.hpp"
 #include "app/services.hpp"
@@ -48,8 +49,8 @@ class Interphase {
   ForcesOut forces(CouplerState& state, bool exact);
 
   /// Step 4 while the gas is held steady (state.gas unchanged since the last forces()):
-  /// only the particles that moved (state.particles.changed) get new forces; after
-  /// map_porosity() of a partial answer.
+  /// only the particles that moved (state.particles.changed) get new forces, and only
+  /// theirs are returned (a partial ForcesOut); after map_porosity() of a partial answer.
   ForcesOut held_forces(CouplerState& state);
 
   /// The total fluid force on each particle of the last forces() call (empty before) [N].
@@ -65,6 +66,8 @@ class Interphase {
   std::unique_ptr<coupling::Mapper> mapper_;
   const coupling::CellFields* cells_ = nullptr;  ///< the last mapping (the Mapper's)
   std::size_t reused_floor_hits_ = 0;            ///< floor hits of the mappings reused
+  std::vector<Vec3> held_force_, held_gas_velocity_;  ///< held_forces()' arrays, by changed particle
+  std::vector<double> held_beta_;
   std::unique_ptr<coupling::ForceModel> force_model_;
 };
 

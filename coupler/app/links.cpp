@@ -257,7 +257,11 @@ DemStep DemLink::await_setup(const Scene& scene, DemState& into) {
 void DemLink::send_forces(Tick tick, const ForcesOut& f) {
   Envelope e;
   e.set_sim_tick(tick);
-  e.mutable_forces();
+  wire::Forces* body = e.mutable_forces();
+  if (f.partial) {
+    body->set_partial(true);
+    body->mutable_changed()->Add(f.changed.begin(), f.changed.end());
+  }
   const plumbing::ArrayField all[] = {{wire::Forces::kForceFieldNumber, f.force},
                                       {wire::Forces::kBetaFieldNumber, f.beta},
                                       {wire::Forces::kGasVelocityFieldNumber, f.gas_velocity}};

@@ -70,6 +70,10 @@ struct ForcesOut {
   std::span<const Vec3> force;         ///< [N]
   std::span<const double> beta;        ///< [kg/s], or empty
   std::span<const Vec3> gas_velocity;  ///< [m/s], or empty
+  /// Partial: the arrays hold the particles `changed` (ids, ascending) alone; every other
+  /// particle keeps the force it was last sent (Forces.partial).
+  bool partial = false;
+  std::span<const std::uint32_t> changed;
 };
 
 /// The solid phase per cell for the next fluid step (views, valid during the call).

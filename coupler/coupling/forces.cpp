@@ -109,7 +109,7 @@ const Exchange& ForceModel::exchange(const ParticleSet& particles, const CellFie
 
 const ParticleForces& ForceModel::refresh(const ParticleSet& particles, std::span<const std::uint32_t> changed,
                                           const CellFields& cells, const GasFields& gas) {
-  check_particles(particles, grid_.lo, grid_.hi);
+  check_particles(particles, grid_.lo, grid_.hi, changed);
   CGC_ASSERT(exchange_.particle_beta.size() == particles.size(), "refresh() needs exchange() with the same particles first");
   const Vec3 hydrostatic = gas_.density * gravity_;
   for (std::uint32_t q : changed) {

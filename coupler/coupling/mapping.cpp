@@ -276,7 +276,7 @@ const CellFields& Mapper::update(const ParticleSet& particles, std::span<const s
   CGC_ASSERT(from_position.size() == changed.size() && from_velocity.size() == changed.size(),
              "Mapper::update: one old position and velocity per changed particle");
   CGC_ASSERT(raw_.size() == grid_.cells() * kComp, "Mapper::update before any map()");
-  check_particles(particles, grid_.lo, grid_.hi);
+  check_particles(particles, grid_.lo, grid_.hi, changed);
   double* buf = raw_.data();
   for (std::size_t k = 0; k < changed.size(); ++k) {
     const std::size_t q = changed[k];

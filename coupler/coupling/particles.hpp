@@ -2,6 +2,7 @@
 // The particle data the coupler hands the mapping and force kernels: non-owning views of
 // the coupler's own arrays (no copy per coupling step).
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "core/vec3.hpp"
@@ -33,5 +34,8 @@ struct ParticleSet {
 /// index, position and the box): a particle outside the grid is a broken invariant of the
 /// DEM/grid set-up, never handled silently.
 void check_particles(const ParticleSet& particles, const Vec3& lo, const Vec3& hi);
+/// The same for the particles `only` (indices) alone.
+void check_particles(const ParticleSet& particles, const Vec3& lo, const Vec3& hi,
+                     std::span<const std::uint32_t> only);
 
 }  // namespace cgc::coupling

@@ -24,7 +24,11 @@ class FakeDem final : public DemPeer {
  public:
   explicit FakeDem(Calls& log) : log_(log) {}
   void send_forces(Tick tick, const ForcesOut& f) override {
-    log_.push_back("dem.forces@" + std::to_string(tick));
+    log_.push_back("dem.forces@" + std::to_string(tick) + (f.partial ? " partial" : ""));
+    if (f.partial) {  // as dem_service: only the changed particles' forces are new
+      for (std::size_t k = 0; k < f.changed.size(); ++k) force[f.changed[k]] = f.force[k];
+      return;
+    }
     force.assign(f.force.begin(), f.force.end());
     beta.assign(f.beta.begin(), f.beta.end());
   }

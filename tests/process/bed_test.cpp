@@ -92,8 +92,8 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     // for 5 ms), so most of the run's particle-steps are slept, the DEM answers with the
     // few grains that moved, and the gas is held while it and the bed are steady. The
     // gradient stays within 0.5% of the run without skipping (the bound of the issue).
-    const std::string skip = run_bed(dir, "low_skip", 0.8, 0.3,
-                                     " --set run.skip.sleep=true --set run.skip.steady_gas=true");
+    const std::string skipping = " --set run.skip.sleep=true --set run.skip.steady_gas=true";
+    const std::string skip = run_bed(dir, "low_skip", 0.8, 0.3, skipping + " --threads 1");
     EXPECT_NEAR(json_number(skip, "dpdy_mean") / json_number(full, "dpdy_mean"), 1.0, 0.005) << skip;
     const double n = json_number(skip, "particles"), ticks = json_number(skip, "dem_steps");
     const double steps = json_number(skip, "coupling_steps");
@@ -113,6 +113,12 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     EXPECT_LE(mapped, partial) << skip;
     EXPECT_GE(mapped, partial - 1.0) << skip;
     EXPECT_LE(json_number(skip, "fluid_steps_held", "skipped"), steps) << skip;
+    // Bit-identical on two threads: the same sleeps and wakes at the same steps, the same
+    // partial answers, the same gradient to the last bit.
+    const std::string skip2 = run_bed(dir, "low_skip2", 0.8, 0.3, skipping + " --threads 2");
+    for (const char* key : {"dpdy_mean", "dpdy_std", "bed_height", "rms_speed", "bed_porosity", "particle_steps_slept", "sleeps", "wakes"})
+      EXPECT_EQ(json_number(skip2, key), json_number(skip, key)) << key;
+    EXPECT_EQ(json_number(skip2, "partial", "dem_answers"), partial);
     // Skipping off, nothing is skipped.
     EXPECT_EQ(json_number(full, "particle_steps_slept", "skipped"), 0.0) << full;
     EXPECT_EQ(json_number(full, "partial", "dem_answers"), 0.0) << full;
