@@ -286,6 +286,14 @@ class EngineFor final : public LawEngine {
   void rebuild();
   void pair_forces(double dt_hist);
   void sum_forces(double dt_hist, bool kick);
+  // The contact of listed pair p = (i, j) that touches, d = x_i - x_j: the law's force on i,
+  // n x F_t and the lever arms (torques -a n x F_t on each).
+  struct PairContact {
+    ContactForce f;
+    Vec3 nxt;
+    double ai, aj;
+  };
+  PairContact contact(std::size_t i, std::uint32_t j, std::uint32_t p, const Vec3& d, double dt_hist);
   // One particle's part of pair_forces and sum_forces, awake or asleep (Sleep section).
   void awake_row(std::size_t i, double dt_hist);
   void asleep_row(std::size_t i, double dt_hist);
@@ -416,6 +424,23 @@ void EngineFor<Law>::pair_forces(double dt_hist) {
 }
 
 template <typename Law>
+inline typename EngineFor<Law>::PairContact EngineFor<Law>::contact(std::size_t i, std::uint32_t j, std::uint32_t p,
+                                                                    const Vec3& d, double dt_hist) {
+  const double rs = r[i] + r[j];
+  const double dist = std::sqrt(dot(d, d));
+  const Vec3 nv = d * (1.0 / dist);
+  const double hd = 0.5 * (rs - dist);
+  // Contact point mid-overlap: lever arms r - delta/2 add up to the centre distance, so
+  // pair torques conserve angular momentum exactly.
+  const double ai = r[i] - hd, aj = r[j] - hd;
+  const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
+  const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
+  const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
+  // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
+  return {f, cross(nv, f.tangential), ai, aj};
+}
+
+template <typename Law>
 inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
   const std::uint32_t* row = pairs.row_start.data();
   const std::uint32_t* second = pairs.second.data();
@@ -443,24 +468,11 @@ inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
     // Pass 2: the contact law on the touching pairs only.
     for (unsigned k = 0; k < count; ++k) {
       const std::uint32_t p = touching[k];
-      const std::uint32_t j = second[p];
-      const Vec3 d = x_i - x[j];
-      const double rs = ri + r[j];
-      const double dist = std::sqrt(dot(d, d));
-      const Vec3 nv = d * (1.0 / dist);
-      const double hd = 0.5 * (rs - dist);
-      // Contact point mid-overlap: lever arms r - delta/2 add up to the centre
-      // distance, so pair torques conserve angular momentum exactly.
-      const double ai = ri - hd, aj = r[j] - hd;
-      const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
-      const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-      const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
-      // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
-      const Vec3 nxt = cross(nv, f.tangential);
-      fi += f.total;
-      ti -= ai * nxt;
-      pf[p] = f.total;
-      ptj[p] = -aj * nxt;
+      const PairContact c = contact(i, second[p], p, x_i - x[second[p]], dt_hist);
+      fi += c.f.total;
+      ti -= c.ai * c.nxt;
+      pf[p] = c.f.total;
+      ptj[p] = -c.aj * c.nxt;
     }
   }
   fc[i] = fi;
@@ -488,16 +500,10 @@ inline void EngineFor<Law>::asleep_row(std::size_t i, double dt_hist) {
       xi[p] = Vec3{};
       continue;
     }
-    const double dist = std::sqrt(dot(d, d));
-    const Vec3 nv = d * (1.0 / dist);
-    const double hd = 0.5 * (rs - dist);
-    const double ai = ri - hd, aj = r[j] - hd;
-    const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
-    const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-    const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
-    fi += f.total;
-    pf[p] = f.total;
-    ptj[p] = -aj * cross(nv, f.tangential);
+    const PairContact c = contact(i, j, p, d, dt_hist);
+    fi += c.f.total;
+    pf[p] = c.f.total;
+    ptj[p] = -c.aj * c.nxt;
   }
   fc[i] = fi;
 }
