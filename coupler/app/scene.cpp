@@ -275,7 +275,7 @@ Scene read(SceneReader& r) {
   skip.gas_max_hold = r.number({"run.skip.gas_max_hold", 0.05, 0.0, 1e6, true, "s",
                                 "longest hold of the gas before one step is solved again to check it"});
   skip.wake_force = r.number({"run.skip.wake_force", 0.01, 0.0, 1e3, false, "",
-                              "a sleeping particle wakes, with those it touches, when its contact plus gas force moves by this fraction of its weight"});
+                              "a sleeping particle wakes, with those it touches, when its gas force moves by this fraction of its weight or its contact force by this fraction of its load"});
 
   s.measure.probe_low = r.number({"measure.probe_low", 0.02, -1e6, 1e6, false, "m",
                                   "height of the lower pressure probe of the bed pressure gradient"});
