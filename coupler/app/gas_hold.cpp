@@ -29,27 +29,30 @@ bool inflow_constant(const GasHoldRule& rule, double t0, double t1) {
 }
 
 // The gas the particles feel: the cells of every layer of the grid up to one above the
-// highest that holds 1 % solid or more (the smoothed porosity has tails) (their velocity and pressure gradient are interpolated to the
-// particles). Above it the freeboard flow may develop for minutes (viscous diffusion across
-// the box) without changing a force.
+// highest that holds 1 % solid or more (the smoothed porosity has tails) (their velocity and
+// pressure gradient are interpolated to the particles). Above it the freeboard flow may develop for
+// minutes (viscous diffusion across the box) without changing a force.
 struct FeltCells {
   int nx = 1, ny = 1, top = -1;  // layers j <= top count
   bool operator()(std::size_t c) const {
-    return static_cast<int>((c / static_cast<std::size_t>(nx)) % static_cast<std::size_t>(ny)) <= top;
+    return static_cast<int>((c / static_cast<std::size_t>(nx)) % static_cast<std::size_t>(ny)) <=
+           top;
   }
 };
 
 FeltCells felt_cells(const GasHoldRule& rule, const std::vector<double>& porosity) {
   FeltCells f{rule.nx, rule.ny, -1};
   for (std::size_t c = 0; c < porosity.size(); ++c)
-    if (porosity[c] < 0.99) f.top = std::max(f.top, static_cast<int>((c / static_cast<std::size_t>(f.nx)) %
-                                                                    static_cast<std::size_t>(f.ny)));
+    if (porosity[c] < 0.99)
+      f.top = std::max(f.top, static_cast<int>((c / static_cast<std::size_t>(f.nx)) %
+                                               static_cast<std::size_t>(f.ny)));
   f.top = std::min(f.top + 1, f.ny - 1);
   return f;
 }
 
 // max_c |a_c - b_c| / max_c |a_c| over the felt cells.
-double relative_change(const std::vector<Vec3>& now, const std::vector<Vec3>& before, const FeltCells& felt) {
+double relative_change(const std::vector<Vec3>& now, const std::vector<Vec3>& before,
+                       const FeltCells& felt) {
   if (now.size() != before.size()) return 1.0;
   double diff = 0.0, scale = 0.0;
   for (std::size_t c = 0; c < now.size(); ++c) {

@@ -30,7 +30,7 @@ struct GasHoldRule {
   double tolerance = 1e-5;  ///< relative change per step [-] (run.skip.gas_tolerance)
   Tick max_hold = 0;        ///< longest hold [ticks] (run.skip.gas_max_hold)
   double tick_seconds = 0.0;
-  int nx = 1, ny = 1;       ///< gas cells along x and y (Grid::index order)
+  int nx = 1, ny = 1;  ///< gas cells along x and y (Grid::index order)
   /// gas.inflow_schedule (time [s], superficial velocity [m/s]); empty: a constant inflow.
   std::vector<std::pair<double, double>> inflow_schedule;
 };

@@ -66,7 +66,8 @@ void Interphase::map_porosity(CouplerState& state) {
 ExchangeOut Interphase::exchange(CouplerState& state) {
   const auto t0 = Clock::now();
   // The gas treats the exchange implicitly over the next step, from its velocity now.
-  const coupling::Exchange& x = force_model_->exchange(particle_set(state), *cells_, state.gas.velocity);
+  const coupling::Exchange& x =
+      force_model_->exchange(particle_set(state), *cells_, state.gas.velocity);
   state.costs.mapping += since(t0);
   return {state.porosity, x.solid_velocity /* beta-weighted (forces.hpp) */, x.beta};
 }

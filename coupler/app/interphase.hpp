@@ -66,7 +66,8 @@ class Interphase {
   std::unique_ptr<coupling::Mapper> mapper_;
   const coupling::CellFields* cells_ = nullptr;  ///< the last mapping (the Mapper's)
   std::size_t reused_floor_hits_ = 0;            ///< floor hits of the mappings reused
-  std::vector<Vec3> held_force_, held_gas_velocity_;  ///< held_forces()' arrays, by changed particle
+  std::vector<Vec3> held_force_,
+      held_gas_velocity_;  ///< held_forces()' arrays, by changed particle
   std::vector<double> held_beta_;
   std::unique_ptr<coupling::ForceModel> force_model_;
 };

@@ -96,8 +96,7 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
   into.steps_done = s.steps_done();
   into.compute_seconds = s.timing().compute_seconds();
   const wire::SleepCounts& z = s.sleep();
-  into.sleep = {z.asleep(), z.particle_steps_slept(), z.sleeps(), z.wakes(),
-                z.steps_all_asleep()};
+  into.sleep = {z.asleep(), z.particle_steps_slept(), z.sleeps(), z.wakes(), z.steps_all_asleep()};
   into.kinetic_energy = s.kinetic_energy();
   into.max_overlap_ratio = s.max_overlap_ratio();
   into.mean_contacts = s.mean_contacts();

@@ -59,11 +59,11 @@ struct CouplerCosts {
 /// What the coupler skipped (summary.json "skipped"; the DEM's own counts are in
 /// DemState::sleep).
 struct SkipCounts {
-  std::size_t unchanged_states = 0;  ///< DEM answers in which nothing moved
-  std::size_t partial_states = 0;    ///< DEM answers with only the particles that moved
-  std::size_t particles_not_sent = 0;  ///< over the partial answers
-  std::size_t mappings = 0;          ///< porosity mappings not redone (nothing moved)
-  std::size_t partial_mappings = 0;  ///< mappings of only the particles that moved
+  std::size_t unchanged_states = 0;        ///< DEM answers in which nothing moved
+  std::size_t partial_states = 0;          ///< DEM answers with only the particles that moved
+  std::size_t particles_not_sent = 0;      ///< over the partial answers
+  std::size_t mappings = 0;                ///< porosity mappings not redone (nothing moved)
+  std::size_t partial_mappings = 0;        ///< mappings of only the particles that moved
   std::size_t particles_not_remapped = 0;  ///< over the partial mappings
   std::size_t fluid_steps_held = 0;  ///< fluid steps (pressure solves) skipped: the gas held steady
   std::size_t forces_kept = 0;       ///< particle forces kept while the gas was held
@@ -74,9 +74,9 @@ struct GasHoldState {
   /// Relative change of the gas over the last fluid step that was solved (gas_hold.hpp).
   double change = 1.0;
   std::vector<Vec3> velocity_before, gradient_before;  ///< the gas before that step
-  std::vector<double> porosity_solved;  ///< the porosity that step was solved with
-  Tick solved_at = 0;                   ///< its start tick
-  Tick held_since = -1;                 ///< start of the present hold; -1: none
+  std::vector<double> porosity_solved;                 ///< the porosity that step was solved with
+  Tick solved_at = 0;                                  ///< its start tick
+  Tick held_since = -1;                                ///< start of the present hold; -1: none
 };
 
 struct CouplerState {

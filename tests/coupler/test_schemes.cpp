@@ -154,18 +154,22 @@ TEST(Schemes, TheGasIsHeldWhileItAndTheBedAreSteadyAndSolvedAgainAfterTheLongest
       r.log.clear();
       scheme->step(t + 10, false, r.state);
       r.state.tick = t + 10;
-      const bool held = std::find(r.log.begin(), r.log.end(), "fluid.hold@" + std::to_string(t) + "-" +
-                                                                std::to_string(t + 10)) != r.log.end();
-      const bool solved = std::find(r.log.begin(), r.log.end(), "fluid.advance@" + std::to_string(t) + "-" +
-                                                                  std::to_string(t + 10)) != r.log.end();
+      const bool held = std::find(r.log.begin(), r.log.end(),
+                                  "fluid.hold@" + std::to_string(t) + "-" +
+                                      std::to_string(t + 10)) != r.log.end();
+      const bool solved = std::find(r.log.begin(), r.log.end(),
+                                    "fluid.advance@" + std::to_string(t) + "-" +
+                                        std::to_string(t + 10)) != r.log.end();
       ASSERT_NE(held, solved) << name << " at " << t;
       fluid_calls.push_back(held ? "hold" : "solve");
       // A held step sends the forces of the last solved one, bit for bit (nothing moved).
-      if (held) EXPECT_EQ(r.dem.force, solved_forces) << name << " at " << t;
-      else solved_forces = r.dem.force;
+      if (held)
+        EXPECT_EQ(r.dem.force, solved_forces) << name << " at " << t;
+      else
+        solved_forces = r.dem.force;
     }
-    EXPECT_EQ(fluid_calls, (std::vector<std::string>{"solve", "solve", "hold", "hold", "hold", "solve", "hold",
-                                                     "hold", "hold"}))
+    EXPECT_EQ(fluid_calls, (std::vector<std::string>{"solve", "solve", "hold", "hold", "hold",
+                                                     "solve", "hold", "hold", "hold"}))
         << name;
     EXPECT_EQ(r.state.skipped.fluid_steps_held, 6u) << name;
   }
@@ -176,7 +180,8 @@ TEST(Schemes, TheGasIsNotHeldWhileTheInflowChangesOrTheBedMoves) {
   r.fluid.steady = true;
   SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
   // A ramp from t = 3 ms on (tick 30 at 1e-4 s a tick): no hold once it starts.
-  parts.hold = {true, 1e-5, 1000, 1e-4, r.grid.nx, r.grid.ny, {{0.0, 1.0}, {0.003, 1.0}, {0.01, 2.0}}};
+  parts.hold = {
+      true, 1e-5, 1000, 1e-4, r.grid.nx, r.grid.ny, {{0.0, 1.0}, {0.003, 1.0}, {0.01, 2.0}}};
   r.dem.asleep = true;
   const auto scheme = make_scheme("serial", parts);
   std::vector<bool> held;

@@ -83,8 +83,10 @@ void expect_diagnostics_recount(const Solver& s) {
       if (gap > 0.0) worst = std::max(worst, gap / (r[i] + r[j]));
     }
     for (int a = 0; a < 3; ++a) {
-      if (p.walls.enabled[2 * a]) worst = std::max(worst, (r[i] - (x[i][a] - p.walls.lo[a])) / (2.0 * r[i]));
-      if (p.walls.enabled[2 * a + 1]) worst = std::max(worst, (r[i] - (p.walls.hi[a] - x[i][a])) / (2.0 * r[i]));
+      if (p.walls.enabled[2 * a])
+        worst = std::max(worst, (r[i] - (x[i][a] - p.walls.lo[a])) / (2.0 * r[i]));
+      if (p.walls.enabled[2 * a + 1])
+        worst = std::max(worst, (r[i] - (p.walls.hi[a] - x[i][a])) / (2.0 * r[i]));
     }
   }
   EXPECT_NEAR(d.max_overlap_ratio, worst, 1e-12);
@@ -255,11 +257,11 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   Solver two = run(2);
   omp_set_num_threads(saved);
   const SleepStats a = one.sleep_stats(), c = two.sleep_stats();
-  std::printf("[ sleep ] %zu of %zu asleep at the end; %llu particle-steps slept, %llu sleeps, "
-              "%llu wakes\n", a.asleep, one.size(),
-              static_cast<unsigned long long>(a.particle_steps_slept),
-              static_cast<unsigned long long>(a.sleeps),
-              static_cast<unsigned long long>(a.wakes));
+  std::printf(
+      "[ sleep ] %zu of %zu asleep at the end; %llu particle-steps slept, %llu sleeps, "
+      "%llu wakes\n",
+      a.asleep, one.size(), static_cast<unsigned long long>(a.particle_steps_slept),
+      static_cast<unsigned long long>(a.sleeps), static_cast<unsigned long long>(a.wakes));
   // Particles slept and woke, and the run ends with some asleep and some awake.
   EXPECT_GT(a.sleeps, a.wakes);
   EXPECT_GT(a.wakes, 0u);
