@@ -14,10 +14,56 @@ namespace {
 
 constexpr std::size_t kComp = 4;  // sum W beta, sum W beta v (x, y, z)
 
+// A cell field at a particle: sum of the stencil's weights times the field.
+template <typename T>
+T interpolate(const Stencil& s, const T* field) {
+  T out{};
+  for (std::size_t c = 0; c < 8; ++c) out += field[s.cell[c]] * s.weight[c];
+  return out;
+}
+
 }  // namespace
 
+ForceModel::ParticleGas ForceModel::particle_gas(const ParticleSet& particles, std::size_t q, const double* eps_cell,
+                                                 const Vec3* u_cell) {
+  const Stencil s = interp_.stencil(particles.positions[q]);
+  const Vec3 u = interpolate(s, u_cell);
+  // Weights sum to 1 only to an ulp, so a cell field of 1 can interpolate to 1 + 1e-16;
+  // this removes that round-off (it is no physical limiter: eps_cell <= 1 already).
+  const double eps = std::min(interpolate(s, eps_cell), 1.0);
+  const double beta = coarse_beta(law_, particles.coarse_grain(q), eps, norm(u - particles.velocities[q]), gas_);
+  exchange_.particle_beta[q] = beta;
+  exchange_.particle_porosity[q] = eps;
+  exchange_.particle_gas_velocity[q] = u;
+  return {s, beta, !(eps > 0.0 && eps <= 1.0 + 1e-12) || !std::isfinite(beta) || beta < 0.0};
+}
+
+[[noreturn]] void ForceModel::bad_beta(std::size_t q) const {
+  std::ostringstream s;
+  s << "drag law gave beta_p = " << exchange_.particle_beta[q] << " kg/s for particle " << q << " at porosity "
+    << exchange_.particle_porosity[q] << " (needs 0 < eps <= 1 and a finite beta >= 0)";
+  throw RunError(s.str());
+}
+
+Vec3 ForceModel::store_force(const ParticleSet& particles, std::size_t q, double beta, const Vec3& u, const Vec3& gp) {
+  const Vec3 fd = beta * (u - particles.velocities[q]);
+  const Vec3 fp = -sphere_volume(particles.radii[q]) * (gp + hydrostatic_);
+  forces_.drag[q] = fd;
+  forces_.pressure[q] = fp;
+  forces_.total[q] = fd + fp;
+  forces_.beta[q] = beta;
+  forces_.gas_velocity[q] = u;
+  return fd;
+}
+
 ForceModel::ForceModel(const Grid& grid, const DragLaw& law, const GasProps& gas, const Vec3& gravity)
-    : grid_(grid), interp_(grid), law_(law), gas_(gas), gravity_(gravity), sum_(grid.cells(), kComp) {
+    : grid_(grid),
+      interp_(grid),
+      law_(law),
+      gas_(gas),
+      gravity_(gravity),
+      hydrostatic_(gas.density * gravity),
+      sum_(grid.cells(), kComp) {
   CGC_ASSERT(law.beta_p != nullptr, "ForceModel needs a drag law");
   if (!(gas.density > 0.0) || !std::isfinite(gas.density))
     throw InputError("gas.density", "must be > 0 [kg/m^3]");
@@ -59,23 +105,11 @@ const Exchange& ForceModel::exchange(const ParticleSet& particles, const CellFie
     double* buf = sum_.chunk(k);
     const auto [first, last] = sum_.range(k, n);
     for (std::size_t q = first; q < last; ++q) {
-      const Stencil s = interp_.stencil(particles.positions[q]);
-      Vec3 u{};
-      double eps = 0.0;
-      for (std::size_t c = 0; c < 8; ++c) {
-        u += u_cell[s.cell[c]] * s.weight[c];
-        eps += eps_cell[s.cell[c]] * s.weight[c];
-      }
-      // Weights sum to 1 only to an ulp, so a cell field of 1 can interpolate to 1 + 1e-16;
-      // this removes that round-off (it is no physical limiter: eps_cell <= 1 already).
-      eps = std::min(eps, 1.0);
+      const ParticleGas g = particle_gas(particles, q, eps_cell, u_cell);
+      if (g.bad) first_bad = std::max(first_bad, static_cast<std::int64_t>(q));
+      const Stencil& s = g.stencil;
+      const double beta = g.beta;
       const Vec3& v = particles.velocities[q];
-      const double beta = coarse_beta(law_, particles.coarse_grain(q), eps, norm(u - v), gas_);
-      if (!(eps > 0.0 && eps <= 1.0 + 1e-12) || !std::isfinite(beta) || beta < 0.0)
-        first_bad = std::max(first_bad, static_cast<std::int64_t>(q));
-      exchange_.particle_beta[q] = beta;
-      exchange_.particle_porosity[q] = eps;
-      exchange_.particle_gas_velocity[q] = u;
       for (std::size_t c = 0; c < 8; ++c) {
         const double wb = s.weight[c] * beta;
         double* dst = buf + static_cast<std::size_t>(s.cell[c]) * kComp;
@@ -86,13 +120,7 @@ const Exchange& ForceModel::exchange(const ParticleSet& particles, const CellFie
       }
     }
   }
-  if (first_bad >= 0) {
-    const auto q = static_cast<std::size_t>(first_bad);
-    std::ostringstream s;
-    s << "drag law gave beta_p = " << exchange_.particle_beta[q] << " kg/s for particle " << q
-      << " at porosity " << exchange_.particle_porosity[q] << " (needs 0 < eps <= 1 and a finite beta >= 0)";
-    throw RunError(s.str());
-  }
+  if (first_bad >= 0) bad_beta(static_cast<std::size_t>(first_bad));
   sum_.reduce(packed_);
   const double inv_vcell = 1.0 / grid_.cell_volume();
   const auto ncell = static_cast<std::int64_t>(grid_.cells());
@@ -111,35 +139,11 @@ const ParticleForces& ForceModel::refresh(const ParticleSet& particles, std::spa
                                           const CellFields& cells, const GasFields& gas) {
   check_particles(particles, grid_.lo, grid_.hi, changed);
   CGC_ASSERT(exchange_.particle_beta.size() == particles.size(), "refresh() needs exchange() with the same particles first");
-  const Vec3 hydrostatic = gas_.density * gravity_;
   for (std::uint32_t q : changed) {
-    CGC_ASSERT(q < particles.size(), "refresh(): a changed index past the particles");
-    const Stencil s = interp_.stencil(particles.positions[q]);
-    Vec3 u{}, gp{};
-    double eps = 0.0;
-    for (std::size_t c = 0; c < 8; ++c) {
-      u += gas.velocity[s.cell[c]] * s.weight[c];
-      gp += gas.pressure_gradient[s.cell[c]] * s.weight[c];
-      eps += cells.porosity[s.cell[c]] * s.weight[c];
-    }
-    eps = std::min(eps, 1.0);  // round-off of the weights (exchange())
-    const Vec3& v = particles.velocities[q];
-    const double beta = coarse_beta(law_, particles.coarse_grain(q), eps, norm(u - v), gas_);
-    if (!(eps > 0.0) || !std::isfinite(beta) || beta < 0.0) {
-      std::ostringstream m;
-      m << "drag law gave beta_p = " << beta << " kg/s for particle " << q << " at porosity " << eps;
-      throw RunError(m.str());
-    }
-    exchange_.particle_beta[q] = beta;
-    exchange_.particle_porosity[q] = eps;
-    exchange_.particle_gas_velocity[q] = u;
-    const Vec3 fd = beta * (u - v);
-    const Vec3 fp = -sphere_volume(particles.radii[q]) * (gp + hydrostatic);
-    forces_.drag[q] = fd;
-    forces_.pressure[q] = fp;
-    forces_.total[q] = fd + fp;
-    forces_.beta[q] = beta;
-    forces_.gas_velocity[q] = u;
+    const ParticleGas g = particle_gas(particles, q, cells.porosity.data(), gas.velocity.data());
+    if (g.bad) bad_beta(q);
+    store_force(particles, q, g.beta, exchange_.particle_gas_velocity[q],
+                interpolate(g.stencil, gas.pressure_gradient.data()));
   }
   return forces_;
 }
@@ -153,7 +157,6 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
              "gas fields do not match the grid");
   const Vec3* u_cell = gas.velocity.data();
   const Vec3* gp_cell = gas.pressure_gradient.data();
-  const Vec3 hydrostatic = gas_.density * gravity_;
   const auto chunks = static_cast<std::int64_t>(sum_.chunks());
 #pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kParallelMinParticles)
   for (std::int64_t kk = 0; kk < chunks; ++kk) {
@@ -163,24 +166,12 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
     double scale = 0.0;
     for (std::size_t q = first; q < last; ++q) {
       const Stencil s = interp_.stencil(particles.positions[q]);
-      Vec3 u{}, gp{};
-      for (std::size_t c = 0; c < 8; ++c) {
-        u += u_cell[s.cell[c]] * s.weight[c];
-        gp += gp_cell[s.cell[c]] * s.weight[c];
-      }
+      const Vec3 u = interpolate(s, u_cell), gp = interpolate(s, gp_cell);
       const Vec3& v = particles.velocities[q];
       double beta = exchange_.particle_beta[q];
       if (update == DragUpdate::kReevaluate)
         beta = coarse_beta(law_, particles.coarse_grain(q), exchange_.particle_porosity[q], norm(u - v), gas_);
-      const double r = particles.radii[q];
-      const double vp = sphere_volume(r);
-      const Vec3 fd = beta * (u - v);
-      const Vec3 fp = -vp * (gp + hydrostatic);
-      forces_.drag[q] = fd;
-      forces_.pressure[q] = fp;
-      forces_.total[q] = fd + fp;
-      forces_.beta[q] = beta;
-      forces_.gas_velocity[q] = u;
+      const Vec3 fd = store_force(particles, q, beta, u, gp);
       drag_sum += fd;
       scale += beta * (norm(u) + norm(v));
     }

@@ -123,12 +123,26 @@ class ForceModel {
 
  private:
   void resize(std::size_t n);
+  /// Particle q against the cell porosity and gas velocity, as exchange() takes it: its
+  /// stencil and beta (stored in exchange_'s per-particle arrays); `bad` when out of range.
+  struct ParticleGas {
+    Stencil stencil;
+    double beta;
+    bool bad;
+  };
+  ParticleGas particle_gas(const ParticleSet& particles, std::size_t q, const double* eps_cell, const Vec3* u_cell);
+  /// Throws the RunError for particle q's beta or porosity (after particle_gas()).
+  [[noreturn]] void bad_beta(std::size_t q) const;
+  /// Particle q's drag beta (u - v) and pressure force at gas velocity u and pressure
+  /// gradient gp, into forces_; returns the drag.
+  Vec3 store_force(const ParticleSet& particles, std::size_t q, double beta, const Vec3& u, const Vec3& gp);
 
   Grid grid_;
   Interpolator interp_;
   DragLaw law_;
   GasProps gas_;
   Vec3 gravity_;
+  Vec3 hydrostatic_;  ///< rho_g g [N/m^3]
   ChunkedSum sum_;
   std::vector<double> packed_;
   std::vector<double> chunk_drag_;  ///< chunks x 4: sum F_d (x, y, z), scale

@@ -262,8 +262,7 @@ const CellFields& Mapper::map(const ParticleSet& particles) {
       const Vec3& v = particles.velocities[q];
       const double r = particles.radii[q];
       volume += sphere_volume(r);
-      if (scheme_ == PorosityScheme::kCentre) add_centre(p, r, v, 1.0, buf);
-      else add_divided(p, r, v, 1.0, buf, scratch_[k]);
+      add(p, r, v, 1.0, buf, scratch_[k]);
     }
     chunk_volume_[k] = volume;
   }
@@ -282,20 +281,19 @@ const CellFields& Mapper::update(const ParticleSet& particles, std::span<const s
     const std::size_t q = changed[k];
     CGC_ASSERT(q < particles.size(), "Mapper::update: a changed index past the particles");
     const double r = particles.radii[q];
-    if (scheme_ == PorosityScheme::kCentre) {
-      add_centre(from_position[k], r, from_velocity[k], -1.0, buf);
-      add_centre(particles.positions[q], r, particles.velocities[q], 1.0, buf);
-    } else {
-      add_divided(from_position[k], r, from_velocity[k], -1.0, buf, scratch_[0]);
-      add_divided(particles.positions[q], r, particles.velocities[q], 1.0, buf, scratch_[0]);
-    }
+    add(from_position[k], r, from_velocity[k], -1.0, buf, scratch_[0]);
+    add(particles.positions[q], r, particles.velocities[q], 1.0, buf, scratch_[0]);
   }
   return finish();
 }
 
 const CellFields& Mapper::finish() {
-  packed_ = raw_;
-  if (scheme_ == PorosityScheme::kSmoothed) smoother_.apply(packed_, kComp, work_);
+  const double* cells = raw_.data();
+  if (scheme_ == PorosityScheme::kSmoothed) {
+    packed_ = raw_;
+    smoother_.apply(packed_, kComp, work_);
+    cells = packed_.data();
+  }
 
   const double vcell = grid_.cell_volume();
   const auto ncell = static_cast<std::int64_t>(grid_.cells());
@@ -305,7 +303,7 @@ const CellFields& Mapper::finish() {
     if (ncell >= kParallelMinValues)
   for (std::int64_t ci = 0; ci < ncell; ++ci) {
     const auto c = static_cast<std::size_t>(ci);
-    const double* f = &packed_[c * kComp];
+    const double* f = cells + c * kComp;
     const double vs = f[0];
     fields_.solid_volume[c] = vs;
     fields_.solid_velocity[c] = vs > 0.0 ? Vec3{f[1] / vs, f[2] / vs, f[3] / vs} : Vec3{};

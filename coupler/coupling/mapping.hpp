@@ -112,7 +112,12 @@ class Mapper {
   /// Adds `sign` (+1 or -1) times the share of one sphere to the cells of `buf`.
   void add_divided(const Vec3& p, double r, const Vec3& v, double sign, double* buf, Scratch& s) const;
   void add_centre(const Vec3& p, double r, const Vec3& v, double sign, double* buf) const;
-  /// Smoothing (into packed_) and porosity from raw_, with the statistics.
+  /// The scheme's share (centre, or divided before any smoothing).
+  void add(const Vec3& p, double r, const Vec3& v, double sign, double* buf, Scratch& s) const {
+    if (scheme_ == PorosityScheme::kCentre) add_centre(p, r, v, sign, buf);
+    else add_divided(p, r, v, sign, buf, s);
+  }
+  /// Smoothing (raw_ into packed_, smoothed scheme) and porosity, with the statistics.
   const CellFields& finish();
 
   Grid grid_;
@@ -123,7 +128,7 @@ class Mapper {
   ChunkedSum sum_;
   std::vector<Scratch> scratch_;  ///< one per chunk
   std::vector<double> raw_;       ///< cells x 4: volume, volume x velocity, as deposited
-  std::vector<double> packed_;    ///< the same after smoothing
+  std::vector<double> packed_;    ///< the same after smoothing (smoothed scheme)
   std::vector<double> work_;
   std::vector<double> chunk_volume_;
   CellFields fields_;

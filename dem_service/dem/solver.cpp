@@ -956,10 +956,10 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
            0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
   };
   Diagnostics d;
+  d.kinetic_energy = ordered_sum(n_, nt, kinetic);  // a sleeping particle has none
   if (with_elastic_energy) d.elastic_energy = s.elastic_energy(nt);
   double worst = 0.0;  // max is order-independent
   if (s.n_asleep == 0) {
-    d.kinetic_energy = ordered_sum(n_, nt, kinetic);
     const double contacts = ordered_sum(np, nt, [&](std::size_t p) { return s.touching(p) ? 1.0 : 0.0; });
     d.mean_contacts = n_ > 0 ? 2.0 * contacts / static_cast<double>(n_) : 0.0;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
@@ -969,7 +969,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     for (std::size_t i = 0; i < n_; ++i) worst = std::max(worst, wall_ratio(i));
   } else {
     // Held pairs and walls from the cache; the rest from the live particles (every pair
-    // with an awake member is in the row of a live particle). The sleeping have no speed.
+    // with an awake member is in the row of a live particle).
     if (s.held_cached != s.held_version) {
       std::size_t count = 0;
       double held = 0.0;
@@ -984,7 +984,6 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
       s.held_worst = held;
       s.held_cached = s.held_version;
     }
-    d.kinetic_energy = ordered_sum(n_, nt, [&](std::size_t i) { return s.asleep[i] ? 0.0 : kinetic(i); });
     std::size_t contacts = s.held_contacts;
     worst = s.held_worst;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst) reduction(+ : contacts)
