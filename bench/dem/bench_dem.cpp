@@ -12,7 +12,9 @@
 // re-settle.) The cost per particle-step does not depend on the grain size; the time
 // step does (t_c / 20: 1.2e-5 s for 6 mm, 2.3e-6 s for 2 mm).
 //
-//   bench_dem --benchmark_filter=Step       solver steps, settled and agitated beds
+//   bench_dem --benchmark_filter=Step       solver steps, settled and agitated beds, with
+//                                           friction and without
+//   bench_dem --benchmark_filter=FreeFlight grains away from all contacts
 //   bench_dem --benchmark_filter=Neighbour  a full neighbour-list build
 //
 // items_per_second is particle-steps per second.
@@ -110,11 +112,14 @@ void agitate(std::vector<Particle>& ps, double speed) {
 }
 
 // args: size (0: 10k, 1: 83k, 2: 290k), threads (1, 2), agitated (0: settled, 1: random
-// velocities of 0.1 m/s rms per axis, so grains collide and the list is rebuilt often).
+// velocities of 0.1 m/s rms per axis, so grains collide and the list is rebuilt often),
+// friction (0: Table 1's 0.1; 1: none, run by the solver without tangential history and
+// torques; without friction the settled bed slumps).
 void BM_Step(benchmark::State& state) {
   Bed b = bed(state.range(0));
   b.params.threads = static_cast<int>(state.range(1));
   if (state.range(2)) agitate(b.particles, 0.1);
+  if (state.range(3)) b.params.contact.friction = 0.0;
   Solver s(b.params, b.particles);
   s.advance(50);  // warm-up: first rebuilds, page faults
   const std::size_t builds0 = s.neighbour_builds();
@@ -128,10 +133,35 @@ void BM_Step(benchmark::State& state) {
   state.counters["contacts"] = s.diagnostics().mean_contacts;
 }
 BENCHMARK(BM_Step)
-    ->ArgNames({"size", "threads", "agitated"})
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})
+    ->ArgNames({"size", "threads", "agitated", "friction"})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0}})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
+
+// Free flight: 10,648 grains of 6 mm on a lattice 5 diameters apart (22^3 in a 66 cm box,
+// no walls), falling under gravity from rest for the whole window, so no two touch. What
+// a grain away from all contacts costs a step (integration, its empty row, the
+// rebuilds its fall triggers), against the grains of a bed (BM_Step); args: threads.
+void BM_FreeFlight(benchmark::State& state) {
+  LatticeSpec lattice;
+  lattice.hi = {0.66, 0.66, 0.66};
+  lattice.spacing = 0.03;
+  std::vector<Particle> ps;
+  for (const Vec3& p : lattice_positions(lattice)) ps.push_back({p, {}, {}, 3e-3, 1000.0});
+  Params params;
+  for (bool& on : params.walls.enabled) on = false;
+  params.threads = static_cast<int>(state.range(0));
+  params.dt = default_time_step(params, ps);
+  Solver s(params, ps);
+  s.advance(50);
+  constexpr Tick kSteps = 20;
+  for (auto _ : state) s.advance(kSteps);
+  state.SetItemsProcessed(state.iterations() * kSteps * static_cast<std::int64_t>(s.size()));
+  state.counters["particles"] = static_cast<double>(s.size());
+  state.counters["contacts"] = s.diagnostics().mean_contacts;
+}
+BENCHMARK(BM_FreeFlight)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // A full neighbour-list build (grid, sort, pair list) on a bed; args: size, threads.
 void BM_NeighbourBuild(benchmark::State& state) {

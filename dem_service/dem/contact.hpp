@@ -36,6 +36,13 @@
 //       returned tangential part. Called once per touching pair or wall per step, from
 //       several threads at once: it must not write anything but `xi`.
 //
+//   ContactForce frictionless_force(const Pair& pair, const Vec3& n, double delta,
+//                                   const Vec3& v_rel) const;            (optional)
+//       The kernel at zero friction: what force() returns when mu = 0, without the
+//       history. A law that has it is run, for a scene with dem.friction = 0, by a solver
+//       that keeps no tangential history and sums no contact torques (Tangential::kNone);
+//       the motion is that of force() at mu = 0, bit for bit.
+//
 //   double elastic_energy(const Pair& pair, double delta, const Vec3& xi) const;
 //       The energy stored in a contact of overlap `delta` [m] and history `xi` [m] [J]
 //       (Diagnostics::elastic_energy).
@@ -75,6 +82,16 @@ struct ContactForce {
 /// dem_core).
 struct LawEngine;
 
+/// What the solver assembles of the tangential part of the contacts, from the scene: all of
+/// it; the forces without the torques when every spin is frozen (dem.rotation = false,
+/// where a torque changes nothing); or nothing at zero friction (a law with a
+/// frictionless_force).
+enum class Tangential {
+  kFull,      ///< tangential springs, forces and torques
+  kNoTorque,  ///< springs and forces, no torques
+  kNone,      ///< none: no history, no tangential force, no torque
+};
+
 /// A contact law as the registry makes it: the functions of one law type L, bound by
 /// law_entry<L> (solver.cpp).
 struct ContactLawEntry {
@@ -83,8 +100,9 @@ struct ContactLawEntry {
   /// L::stable_time_step: the stable bound [s] for a dense packing of `particles`.
   double (*stable_time_step)(const ContactParams& c,
                              const std::vector<Particle>& particles) = nullptr;
-  /// A solver (state and passes) for L with the coefficients L::from(c) (internal).
-  std::unique_ptr<LawEngine> (*engine)(const ContactParams& c) = nullptr;
+  /// A solver (state and passes) for L with the coefficients L::from(c) (internal), with
+  /// or without `rotation` (Params::rotation).
+  std::unique_ptr<LawEngine> (*engine)(const ContactParams& c, bool rotation) = nullptr;
 };
 
 /// The contact laws by scene name (dem.contact_law): `linear_spring_dashpot`.

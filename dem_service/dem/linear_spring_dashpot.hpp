@@ -103,7 +103,7 @@ struct LinearSpringDashpot {
                      const Vec3& v_move, Vec3& xi, double dt_hist) const {
     const double c_n = pair.c_n;
     const double vn = dot(v_rel, n);
-    const double fn = k_n * delta - c_n * vn;  // > 0 repulsive
+    const double fn = normal(pair, delta, vn);  // > 0 repulsive
     const Vec3 vt = v_rel - vn * n;
 
     // Turn the stored spring into the current tangent plane, keeping its length: project,
@@ -136,10 +136,20 @@ struct LinearSpringDashpot {
     return {fn * n + ft, ft};
   }
 
+  /// The force on body i without friction (mu = 0; contact.hpp): the normal spring-dashpot
+  /// alone, the same as force() gives at mu = 0, where the Coulomb bound is zero.
+  ContactForce frictionless_force(const Pair& pair, const Vec3& n, double delta, const Vec3& v_rel) const {
+    return {normal(pair, delta, dot(v_rel, n)) * n, Vec3{}};
+  }
   /// k_n delta^2 / 2 + k_t |xi|^2 / 2 [J].
   double elastic_energy(const Pair& /*pair*/, double delta, const Vec3& xi) const {
     return 0.5 * k_n * delta * delta + 0.5 * k_t * dot(xi, xi);
   }
+
+ private:
+  /// The normal force k_n delta - C_n v_n [N] (> 0 repulsive) at normal approach speed
+  /// -`vn` [m/s].
+  double normal(const Pair& pair, double delta, double vn) const { return k_n * delta - pair.c_n * vn; }
 };
 
 }  // namespace cgc::dem

@@ -18,11 +18,13 @@
 // The linearised drag is integrated with the trapezoidal rule, implicitly in the second
 // half kick, so it is stable for any beta.
 //
-// The contact law (contact.hpp) is a template parameter: EngineFor<Law> is the solver's
+// The contact law (contact.hpp) is a template parameter: EngineFor<Law, T> is the solver's
 // state with the law and its per-pair constants, and its passes over the contacts
 // (rebuild, pair_forces, sum_forces, elastic_energy) are compiled for that law. The law is
 // chosen once per Solver (contact_laws(), below); a whole advance() is one virtual call and
-// the law's kernel is inline in the contact loop.
+// the law's kernel is inline in the contact loop. T (contact.hpp, Tangential) leaves out
+// what a scene does not use: the torques when every spin is frozen (dem.rotation = false),
+// and the tangential history with them at zero friction, where the Coulomb bound is zero.
 //
 // Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
 // skipped by every pass; while none sleeps, every pass is the one described above.
@@ -32,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <limits>
 #include <sstream>
@@ -235,9 +238,12 @@ struct LawEngine : SolverState {
 
 namespace {
 
-// The solver for the contact law `Law` (contact.hpp).
-template <typename Law>
+// The solver for the contact law `Law` (contact.hpp), assembling the tangential part T.
+template <typename Law, Tangential T>
 class EngineFor final : public LawEngine {
+  static constexpr bool kFriction = T != Tangential::kNone;
+  static constexpr bool kTorques = T == Tangential::kFull;
+
  public:
   explicit EngineFor(const ContactParams& c) : law(Law::from(c)) {}
 
@@ -303,8 +309,8 @@ class EngineFor final : public LawEngine {
 
 }  // namespace
 
-template <typename Law>
-void EngineFor<Law>::rebuild() {
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::rebuild() {
   const std::size_t n = x.size();
   const CellGrid grid = make_grid(x, 2.0 * r_max + skin, nt);
   const std::vector<std::uint32_t> order = cell_order(grid, x, nt);
@@ -401,13 +407,15 @@ void EngineFor<Law>::rebuild() {
   x_build = x;
   ++builds;
   if (held) {
+    // The live list names slots: the passes of this step need it in the new order.
     mark_live();
+    build_live_list();
     ++held_version;
   }
 }
 
-template <typename Law>
-void EngineFor<Law>::pair_forces(double dt_hist) {
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::pair_forces(double dt_hist) {
   if (n_asleep == 0) {
     const std::size_t n = x.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
@@ -423,8 +431,9 @@ void EngineFor<Law>::pair_forces(double dt_hist) {
   }
 }
 
-template <typename Law>
-inline typename EngineFor<Law>::PairContact EngineFor<Law>::contact(std::size_t i, std::uint32_t j, std::uint32_t p,
+template <typename Law, Tangential T>
+inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::contact(std::size_t i, std::uint32_t j,
+                                                                      std::uint32_t p,
                                                                     const Vec3& d, double dt_hist) {
   const double rs = r[i] + r[j];
   const double dist = std::sqrt(dot(d, d));
@@ -434,14 +443,18 @@ inline typename EngineFor<Law>::PairContact EngineFor<Law>::contact(std::size_t 
   // pair torques conserve angular momentum exactly.
   const double ai = r[i] - hd, aj = r[j] - hd;
   const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
-  const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-  const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
-  // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
-  return {f, cross(nv, f.tangential), ai, aj};
+  if constexpr (kFriction) {
+    const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
+    const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
+    // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
+    return {f, cross(nv, f.tangential), ai, aj};
+  } else {
+    return {law.frictionless_force(pc[p], nv, 2.0 * hd, v_rel), Vec3{}, ai, aj};
+  }
 }
 
-template <typename Law>
-inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::awake_row(std::size_t i, double dt_hist) {
   const std::uint32_t* row = pairs.row_start.data();
   const std::uint32_t* second = pairs.second.data();
   const Vec3 x_i = x[i];
@@ -461,18 +474,20 @@ inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
       const bool touch = dot(d, d) < rs * rs;
       touching[count] = p;
       count += touch ? 1u : 0u;
-      xi[p] *= touch ? 1.0 : 0.0;
       pf[p] = Vec3{};
-      ptj[p] = Vec3{};
+      if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
+      if constexpr (kTorques) ptj[p] = Vec3{};
     }
     // Pass 2: the contact law on the touching pairs only.
     for (unsigned k = 0; k < count; ++k) {
       const std::uint32_t p = touching[k];
       const PairContact c = contact(i, second[p], p, x_i - x[second[p]], dt_hist);
       fi += c.f.total;
-      ti -= c.ai * c.nxt;
       pf[p] = c.f.total;
-      ptj[p] = -c.aj * c.nxt;
+      if constexpr (kTorques) {
+        ti -= c.ai * c.nxt;
+        ptj[p] = -c.aj * c.nxt;
+      }
     }
   }
   fc[i] = fi;
@@ -482,8 +497,8 @@ inline void EngineFor<Law>::awake_row(std::size_t i, double dt_hist) {
 // A sleeping particle's own pairs: those with a sleeping partner are held (force and
 // spring as they were); those with an awake partner are evaluated as usual (i at rest), so
 // the partner feels i as a fixed body and i's force shows the change. i's torque is held.
-template <typename Law>
-inline void EngineFor<Law>::asleep_row(std::size_t i, double dt_hist) {
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
   const Vec3 x_i = x[i];
   const double ri = r[i];
   Vec3 fi{};
@@ -503,13 +518,13 @@ inline void EngineFor<Law>::asleep_row(std::size_t i, double dt_hist) {
     const PairContact c = contact(i, j, p, d, dt_hist);
     fi += c.f.total;
     pf[p] = c.f.total;
-    ptj[p] = -c.aj * c.nxt;
+    if constexpr (kTorques) ptj[p] = -c.aj * c.nxt;
   }
   fc[i] = fi;
 }
 
-template <typename Law>
-void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick) {
   const bool watch = kick && sleep.enabled;
   if (n_asleep == 0) {
     const std::size_t n = x.size();
@@ -526,17 +541,17 @@ void EngineFor<Law>::sum_forces(double dt_hist, bool kick) {
   }
 }
 
-template <typename Law>
-inline void EngineFor<Law>::awake_sum(std::size_t i, double dt_hist, bool kick, bool watch) {
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::awake_sum(std::size_t i, double dt_hist, bool kick, bool watch) {
   const double h = 0.5 * dt;
   Vec3 f = fc[i], t = tc[i];  // i's own pairs (pair_forces)
   for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
     const std::uint32_t p = pairs.rev_pair[k];
     f -= pf[p];
-    t += ptj[p];
+    if constexpr (kTorques) t += ptj[p];
   }
   const Vec3 f_pairs = f;
-  add_wall_forces(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis, dt_hist,
+  add_wall_forces<T>(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis, dt_hist,
                   f, t);
   fc[i] = f;
   tc[i] = t;
@@ -562,16 +577,16 @@ inline void EngineFor<Law>::awake_sum(std::size_t i, double dt_hist, bool kick, 
 // A sleeping particle's force now: its pairs (held or evaluated) and its held wall force.
 // It is marked to wake when that, with the external force, has moved from the one it fell
 // asleep under by more than the tolerance.
-template <typename Law>
-inline void EngineFor<Law>::asleep_sum(std::size_t i) {
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::asleep_sum(std::size_t i) {
   Vec3 f = fc[i];
   for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) f -= pf[pairs.rev_pair[k]];
   fc[i] = f + fw[i];
   wake[i] = force_moved(i) ? 1 : 0;
 }
 
-template <typename Law>
-double EngineFor<Law>::elastic_energy(int threads) const {
+template <typename Law, Tangential T>
+double EngineFor<Law, T>::elastic_energy(int threads) const {
   const std::size_t n = x.size(), np = pairs.size();
   double e = ordered_sum(np, threads, [&](std::size_t p) {
     const double delta = overlap(p);
@@ -667,12 +682,15 @@ void SolverState::wake_marked() {
     for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
       live[pairs.first[pairs.rev_pair[k]]] = 1;
   };
+  // The marked sleepers first, then each with the sleeping particles it touches (their
+  // held contact with it is about to move): the same set whatever the particles' order.
+  std::vector<std::uint32_t> marked;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!wake[i]) continue;
+    if (wake[i] && asleep[i]) marked.push_back(static_cast<std::uint32_t>(i));
     wake[i] = 0;
-    if (!asleep[i]) continue;
-    // i and the sleeping particles it touches (their held contact with i is about to move).
-    rouse(static_cast<std::uint32_t>(i));
+  }
+  for (std::uint32_t i : marked) {
+    rouse(i);
     for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p)
       if (touching(p)) rouse(pairs.second[p]);
     for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
@@ -743,14 +761,23 @@ void SolverState::after_step() {
 
 namespace {
 
+// A law with a kernel for zero friction (contact.hpp).
+template <typename Law>
+concept FrictionlessKernel = requires(const Law& law, const typename Law::Pair& pair, const Vec3& v) {
+  { law.frictionless_force(pair, v, 0.0, v) } -> std::same_as<ContactForce>;
+};
+
 // The registry entry of `Law`.
 template <typename Law>
 ContactLawEntry law_entry() {
   ContactLawEntry e;
   e.contact_time = &Law::contact_time;
   e.stable_time_step = &Law::stable_time_step;
-  e.engine = [](const ContactParams& c) -> std::unique_ptr<LawEngine> {
-    return std::make_unique<EngineFor<Law>>(c);
+  e.engine = [](const ContactParams& c, bool rotation) -> std::unique_ptr<LawEngine> {
+    if constexpr (FrictionlessKernel<Law>)
+      if (c.friction == 0.0) return std::make_unique<EngineFor<Law, Tangential::kNone>>(c);
+    if (!rotation) return std::make_unique<EngineFor<Law, Tangential::kNoTorque>>(c);
+    return std::make_unique<EngineFor<Law, Tangential::kFull>>(c);
   };
   return e;
 }
@@ -773,7 +800,7 @@ struct Solver::Impl {
 
 Solver::Solver(const Params& params, std::vector<Particle> particles)
     : params_(params), n_(particles.size()), impl_(std::make_unique<Impl>()) {
-  impl_->engine = validate(params_, particles).engine(params_.contact);
+  impl_->engine = validate(params_, particles).engine(params_.contact, params_.rotation);
   LawEngine& s = *impl_->engine;
   for (const Particle& p : particles) s.r_max = std::max(s.r_max, p.radius);
   if (params_.skin == 0.0) params_.skin = 0.2 * s.r_max;  // 0.1 x the largest diameter

@@ -57,8 +57,9 @@ inline Vec3 axis_vector(int axis, double sign) {
 /// the step for the dashpots, `v_move`, `w_move` at mid-step for the spring; contact.hpp).
 /// `xi` holds the particle's three wall springs [m], one per axis, advanced by `dt_hist` [s]
 /// (contact.hpp) and zeroed when the particle leaves the wall. The contact point is
-/// mid-overlap, at r - delta/2 from the centre, as for pairs.
-template <typename Law>
+/// mid-overlap, at r - delta/2 from the centre, as for pairs. `T` is what is assembled of
+/// the tangential part (contact.hpp): without friction the springs stay zero.
+template <Tangential T, typename Law>
 inline void add_wall_forces(const Law& law, const WallSet& walls, const Vec3& x, const Vec3& v,
                             const Vec3& w, const Vec3& v_move, const Vec3& w_move, double r,
                             double m, Vec3* xi, double dt_hist, Vec3& force, Vec3& torque) {
@@ -71,10 +72,14 @@ inline void add_wall_forces(const Law& law, const WallSet& walls, const Vec3& x,
     const Vec3 n = axis_vector(a, sign);
     const double arm = r - 0.5 * delta;
     const Vec3 v_rel = v - arm * cross(w, n);
+    if constexpr (T == Tangential::kNone) {
+      force += law.frictionless_force(law.pair(m, r), n, delta, v_rel).total;
+      continue;
+    }
     const Vec3 v_mid = v_move - arm * cross(w_move, n);
     const ContactForce f = law.force(law.pair(m, r), n, delta, v_rel, v_mid, xi[a], dt_hist);
     force += f.total;
-    torque -= arm * cross(n, f.tangential);
+    if constexpr (T == Tangential::kFull) torque -= arm * cross(n, f.tangential);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/lattice.hpp"
 #include "dem/solver.hpp"
 #include "dem_test_util.hpp"
 
@@ -157,6 +158,51 @@ TEST(Friction, RaftAboveRollingLimitSlidesAndSpinsUp) {
     EXPECT_NEAR(v[i].x / t, acc, 2e-3 * acc);
     EXPECT_NEAR(-w[i].z / t, spin, 2e-3 * spin);
   }
+}
+
+// At zero friction the solver runs without tangential history or contact torques
+// (solver.cpp, EngineFor<Law, false>). Against the full law at a friction of 1e-300: its
+// tangential forces (below 1e-300 of the normal ones) and torques are far below the last
+// bit of every force and spin they add to, so the full law must give the same positions
+// and velocities to the bit; the spins differ only by those torques.
+TEST(Friction, AtZeroFrictionTheSolverWithoutHistoryMatchesTheFullLaw) {
+  // 512 spinning grains of 6 mm thrown about a 5 cm box with its six walls under gravity,
+  // 3,000 steps at t_c / 20 (about 11 collisions a grain).
+  const double box = 0.05;
+  LatticeSpec lattice;
+  lattice.hi = {box, box, box};
+  lattice.spacing = 2.04 * kRadius;
+  test::Lcg rng{5};
+  std::vector<Particle> ps;
+  for (const Vec3& x : lattice_positions(lattice))
+    ps.push_back(particle(x, {0.7 * rng.next(), 0.7 * rng.next(), 0.7 * rng.next()}, kRadius,
+                          {200 * rng.next(), 200 * rng.next(), 200 * rng.next()}));
+  Params p;
+  p.walls.hi = {box, box, box};
+  const double m = sphere_mass(kRadius);
+  p.dt = analytic_contact_time(p.contact.k_n, p.contact.restitution, m / 2) / 20.0;
+  p.contact.friction = 0.0;
+  Solver frictionless(p, ps);
+  p.contact.friction = 1e-300;
+  Solver full(p, ps);
+  frictionless.advance(3000);
+  full.advance(3000);
+  EXPECT_GT(frictionless.diagnostics().mean_contacts, 0.05);  // collisional, not free flight
+  const std::vector<Vec3> x0 = frictionless.positions(), x1 = full.positions();
+  const std::vector<Vec3> v0 = frictionless.velocities(), v1 = full.velocities();
+  const std::vector<Vec3> w0 = frictionless.angular_velocities(), w1 = full.angular_velocities();
+  int moved = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_EQ(x0[i][a], x1[i][a]) << "particle " << i;
+      ASSERT_EQ(v0[i][a], v1[i][a]) << "particle " << i;
+      EXPECT_EQ(w0[i][a], ps[i].angular_velocity[a]);  // no torque without friction
+      EXPECT_NEAR(w1[i][a], ps[i].angular_velocity[a], 1e-250);
+    }
+    moved += norm(v0[i] - ps[i].velocity) > 0.05 ? 1 : 0;
+  }
+  EXPECT_GT(moved, 256);  // most grains were deflected by contacts or walls
+  for (const Solver::Spring& sp : frictionless.springs()) EXPECT_EQ(norm(sp.xi), 0.0);
 }
 
 }  // namespace

@@ -36,10 +36,10 @@ struct Pour {
   std::vector<Particle> particles;
 };
 
-Pour pour(std::size_t count, double width = 0.05) {
+Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   Pour b;
   LatticeSpec lattice;
-  lattice.hi = {width, 0.3, width};
+  lattice.hi = {width, 0.3, depth > 0.0 ? depth : width};
   lattice.spacing = 6.3e-3;
   lattice.jitter = 1e-4;
   lattice.seed = 5;
@@ -53,11 +53,11 @@ Pour pour(std::size_t count, double width = 0.05) {
   return b;
 }
 
-// Advances in chunks of `chunk` steps until every particle sleeps; returns the steps taken
-// (or `limit` if that never happens).
-Tick until_asleep(Solver& s, Tick chunk, Tick limit) {
+// Advances in chunks of `chunk` steps until every particle but `awake` sleeps; returns the
+// steps taken (or `limit` if that never happens).
+Tick until_asleep(Solver& s, Tick chunk, Tick limit, std::size_t awake = 0) {
   Tick done = 0;
-  while (done < limit && count_asleep(s) < s.size()) {
+  while (done < limit && count_asleep(s) + awake < s.size()) {
     s.advance(chunk);
     done += chunk;
   }
@@ -277,6 +277,90 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   const Diagnostics d1 = one.diagnostics(), d2 = two.diagnostics();
   EXPECT_EQ(std::memcmp(&d1, &d2, sizeof(Diagnostics)), 0);
   expect_diagnostics_recount(one);
+}
+
+TEST(Sleep, AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact) {
+  // A packed bed of 340 grains of 6 mm (two layers and part of a third) in an 18 x 3.6 cm
+  // box, and a 3 mm grain held above its middle by an external force equal to its weight:
+  // they fall asleep (but a rattler or two), the bed with its contact forces and springs.
+  // Then the small grain is let down at v0 = 1 cm/s (a linearised drag towards a gas
+  // moving down at v0, relaxation time 5 ms). It lands with a peak force of about
+  // v0 sqrt(k_n m) = 3 weights of a bed grain and then rests on the bed with its own
+  // weight (1/8 of a bed grain's) and the drag's push (0.1 of its own).
+  // The same run without the landing (the small grain held where it was) is the control:
+  // the landing is what the two runs differ by, whatever the rattlers do meanwhile.
+  Pour b = pour(340, 0.18, 0.036);
+  const double v0 = 1e-2, rd = 1.5e-3;  // [m/s], [m]
+  const std::size_t n = b.particles.size(), drop = n;
+  b.particles.push_back(particle({0.09, 0.025, 0.018}, {}, rd));
+  b.params.dt = default_time_step(b.params, b.particles);  // t_c / 20 of the small grain
+  const Tick ms = static_cast<Tick>(std::round(1e-3 / b.params.dt));
+  struct Outcome {
+    std::vector<Vec3> x0, x1;  // before the landing, and 0.3 s after it
+    std::vector<bool> asleep0;
+    std::size_t hit = 0;       // the bed grain it landed on
+    Vec3 landing;
+    Tick steps = 0;            // from the release to the end
+    bool settled = false;      // all but 5 asleep before the release
+  };
+  auto run = [&](Tick steps) {  // steps < 0: land; else the control, for `steps`
+    Solver s(b.params, b.particles);
+    const std::vector<double> m = s.masses();
+    std::vector<Vec3> hold(n + 1);
+    hold[drop] = {0.0, m[drop] * kG, 0.0};
+    s.set_external_forces(hold);
+    const Tick limit = static_cast<Tick>(1.5 / b.params.dt);  // it takes about 0.7 s
+    Outcome o;
+    o.settled = until_asleep(s, 100, limit, 5) < limit;
+    o.x0 = s.positions();
+    o.asleep0 = s.asleep();
+    if (steps >= 0) {
+      s.advance(steps);
+      o.x1 = s.positions();
+      return o;
+    }
+    std::vector<double> beta(n + 1, 0.0);
+    std::vector<Vec3> gas(n + 1);
+    beta[drop] = m[drop] / 5e-3;
+    gas[drop] = {0.0, -v0, 0.0};
+    s.set_linearised_drag(beta, gas);
+    o.hit = n;
+    for (int k = 0; k < 2000 && o.hit == n; ++k) {
+      s.advance(ms);
+      o.steps += ms;
+      const std::vector<Vec3> x = s.positions();
+      for (std::size_t i = 0; i < n; ++i)
+        if (norm(x[i] - x[drop]) < test::kRadius + rd) o.hit = i;
+    }
+    o.landing = s.positions()[drop];
+    s.advance(300 * ms);
+    o.steps += 300 * ms;
+    o.x1 = s.positions();
+    return o;
+  };
+  const Outcome land = run(-1);
+  ASSERT_LT(land.hit, n) << "the grain never reached the bed";
+  const Outcome control = run(land.steps);
+  ASSERT_TRUE(land.settled);
+  ASSERT_TRUE(land.asleep0[drop]);
+  ASSERT_EQ(std::memcmp(land.x0.data(), control.x0.data(), n * sizeof(Vec3)), 0);
+  // The grain it landed on was woken and pushed.
+  EXPECT_NE(std::memcmp(&land.x1[land.hit], &control.x1[land.hit], sizeof(Vec3)), 0);
+  // Every grain more than 5 cm (8 diameters) from the landing ends bit for bit where it
+  // does without the landing.
+  std::size_t far = 0, affected = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool differs = std::memcmp(&land.x1[i], &control.x1[i], sizeof(Vec3)) != 0;
+    affected += differs ? 1 : 0;
+    if (norm(land.x0[i] - land.landing) < 0.05) continue;
+    ++far;
+    EXPECT_FALSE(differs) << "grain " << i << ", " << norm(land.x0[i] - land.landing)
+                          << " m from the landing, moved";
+  }
+  EXPECT_GT(far, 100u);
+  std::printf("[ sleep ] a 3 mm grain landed at 1 cm/s: %zu of %zu bed grains moved by it, none of the "
+              "%zu far ones\n",
+              affected, n, far);
 }
 
 }  // namespace
