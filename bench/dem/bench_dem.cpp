@@ -113,13 +113,15 @@ void agitate(std::vector<Particle>& ps, double speed) {
 
 // args: size (0: 10k, 1: 83k, 2: 290k), threads (1, 2), agitated (0: settled, 1: random
 // velocities of 0.1 m/s rms per axis, so grains collide and the list is rebuilt often),
-// friction (0: Table 1's 0.1; 1: none, run by the solver without tangential history and
-// torques; without friction the settled bed slumps).
+// tangential (0: Table 1's friction 0.1, spinning grains; 1: no friction, run by the solver
+// without tangential history and torques, and the settled bed slumps; 2: spins frozen,
+// dem.rotation = false, run without torques).
 void BM_Step(benchmark::State& state) {
   Bed b = bed(state.range(0));
   b.params.threads = static_cast<int>(state.range(1));
   if (state.range(2)) agitate(b.particles, 0.1);
-  if (state.range(3)) b.params.contact.friction = 0.0;
+  if (state.range(3) == 1) b.params.contact.friction = 0.0;
+  if (state.range(3) == 2) b.params.rotation = false;
   Solver s(b.params, b.particles);
   s.advance(50);  // warm-up: first rebuilds, page faults
   const std::size_t builds0 = s.neighbour_builds();
@@ -133,16 +135,18 @@ void BM_Step(benchmark::State& state) {
   state.counters["contacts"] = s.diagnostics().mean_contacts;
 }
 BENCHMARK(BM_Step)
-    ->ArgNames({"size", "threads", "agitated", "friction"})
+    ->ArgNames({"size", "threads", "agitated", "tangential"})
     ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0}})
-    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1}})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 
-// Free flight: 10,648 grains of 6 mm on a lattice 5 diameters apart (22^3 in a 66 cm box,
-// no walls), falling under gravity from rest for the whole window, so no two touch. What
-// a grain away from all contacts costs a step (integration, its empty row, the
-// rebuilds its fall triggers), against the grains of a bed (BM_Step); args: threads.
+// Free flight: 10,648 grains of 6 mm on a lattice 5 diameters apart (22^3 in a 66 cm box),
+// falling under gravity from rest for the whole window, so no two touch. What a grain away
+// from all contacts costs a step (integration, its empty row, the rebuilds its fall
+// triggers), against the grains of a bed (BM_Step); args: threads, walls (0: none; 1: the
+// six walls of a box that no grain reaches in the window, so 1 against 0 is what the tests
+// of walls a grain does not touch cost).
 void BM_FreeFlight(benchmark::State& state) {
   LatticeSpec lattice;
   lattice.hi = {0.66, 0.66, 0.66};
@@ -150,7 +154,9 @@ void BM_FreeFlight(benchmark::State& state) {
   std::vector<Particle> ps;
   for (const Vec3& p : lattice_positions(lattice)) ps.push_back({p, {}, {}, 3e-3, 1000.0});
   Params params;
-  for (bool& on : params.walls.enabled) on = false;
+  for (bool& on : params.walls.enabled) on = state.range(1) != 0;
+  params.walls.lo = {-0.1, -10.0, -0.1};
+  params.walls.hi = {0.76, 0.76, 0.76};
   params.threads = static_cast<int>(state.range(0));
   params.dt = default_time_step(params, ps);
   Solver s(params, ps);
@@ -161,7 +167,10 @@ void BM_FreeFlight(benchmark::State& state) {
   state.counters["particles"] = static_cast<double>(s.size());
   state.counters["contacts"] = s.diagnostics().mean_contacts;
 }
-BENCHMARK(BM_FreeFlight)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FreeFlight)
+    ->ArgNames({"threads", "walls"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 // A full neighbour-list build (grid, sort, pair list) on a bed; args: size, threads.
 void BM_NeighbourBuild(benchmark::State& state) {

@@ -14,23 +14,15 @@ namespace {
 
 constexpr std::size_t kComp = 4;  // sum W beta, sum W beta v (x, y, z)
 
-// A cell field at a particle: sum of the stencil's weights times the field.
-template <typename T>
-T interpolate(const Stencil& s, const T* field) {
-  T out{};
-  for (std::size_t c = 0; c < 8; ++c) out += field[s.cell[c]] * s.weight[c];
-  return out;
-}
-
 }  // namespace
 
 ForceModel::ParticleGas ForceModel::particle_gas(const ParticleSet& particles, std::size_t q, const double* eps_cell,
                                                  const Vec3* u_cell) {
   const Stencil s = interp_.stencil(particles.positions[q]);
-  const Vec3 u = interpolate(s, u_cell);
+  const Vec3 u = Interpolator::at(s, u_cell);
   // Weights sum to 1 only to an ulp, so a cell field of 1 can interpolate to 1 + 1e-16;
   // this removes that round-off (it is no physical limiter: eps_cell <= 1 already).
-  const double eps = std::min(interpolate(s, eps_cell), 1.0);
+  const double eps = std::min(Interpolator::at(s, eps_cell), 1.0);
   const double beta = coarse_beta(law_, particles.coarse_grain(q), eps, norm(u - particles.velocities[q]), gas_);
   exchange_.particle_beta[q] = beta;
   exchange_.particle_porosity[q] = eps;
@@ -143,7 +135,7 @@ const ParticleForces& ForceModel::refresh(const ParticleSet& particles, std::spa
     const ParticleGas g = particle_gas(particles, q, cells.porosity.data(), gas.velocity.data());
     if (g.bad) bad_beta(q);
     store_force(particles, q, g.beta, exchange_.particle_gas_velocity[q],
-                interpolate(g.stencil, gas.pressure_gradient.data()));
+                Interpolator::at(g.stencil, gas.pressure_gradient.data()));
   }
   return forces_;
 }
@@ -166,7 +158,7 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
     double scale = 0.0;
     for (std::size_t q = first; q < last; ++q) {
       const Stencil s = interp_.stencil(particles.positions[q]);
-      const Vec3 u = interpolate(s, u_cell), gp = interpolate(s, gp_cell);
+      const Vec3 u = Interpolator::at(s, u_cell), gp = Interpolator::at(s, gp_cell);
       const Vec3& v = particles.velocities[q];
       double beta = exchange_.particle_beta[q];
       if (update == DragUpdate::kReevaluate)

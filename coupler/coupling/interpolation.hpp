@@ -35,9 +35,14 @@ class Interpolator {
   /// Interpolates a cell-centred field at p.
   template <typename T>
   T at(const Vec3& p, const T* field) const {
-    const Stencil s = stencil(p);
+    return at(stencil(p), field);
+  }
+  /// Interpolates a cell-centred field with a stencil already made (several fields at one
+  /// point).
+  template <typename T>
+  static T at(const Stencil& s, const T* field) {
     T out = field[s.cell[0]] * s.weight[0];
-    for (int c = 1; c < 8; ++c) out += field[s.cell[c]] * s.weight[c];
+    for (std::size_t c = 1; c < 8; ++c) out += field[s.cell[c]] * s.weight[c];
     return out;
   }
 

@@ -173,6 +173,7 @@ struct SolverState {
   std::vector<std::uint32_t> live_list;  // the live slots, ascending
   bool live_dirty = true;                // live changed since live_list was built
   std::vector<std::uint8_t> wake;      // set by sum_forces: the force on it changed
+  std::vector<std::uint32_t> marked;   // wake_marked()'s list of the marked sleepers
   std::vector<std::uint32_t> quiet;    // consecutive quiescent steps, up to sleep_window
   std::vector<Vec3> fc_rest, ext_rest;  // contact and external force when it fell asleep [N]
   std::vector<double> load_limit2;     // (wake_force x its load, Sleep section)^2 [N^2]
@@ -192,7 +193,7 @@ struct SolverState {
   PairList pairs;
   std::vector<Vec3> xi;     // tangential spring, i relative to j [m]
   std::vector<Vec3> pf;     // force on i [N] (j gets -pf)
-  std::vector<Vec3> ptj;    // torque on j [N m]
+  std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
 
   double kick_drift();
   // Sleeping (the Sleep section below).
@@ -387,10 +388,10 @@ void EngineFor<Law, T>::rebuild() {
     // Pairs of two sleeping particles get their held force back below; the others are
     // evaluated before they are read (their first particle is live).
     pf.assign(np, Vec3{});
-    ptj.assign(np, Vec3{});
+    if constexpr (kTorques) ptj.assign(np, Vec3{});
   } else {
     pf.resize(np);
-    ptj.resize(np);
+    if constexpr (kTorques) ptj.resize(np);
   }
   pc.resize(np);
 #pragma omp parallel for num_threads(nt) schedule(static)
@@ -432,9 +433,8 @@ void EngineFor<Law, T>::pair_forces(double dt_hist) {
 }
 
 template <typename Law, Tangential T>
-inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::contact(std::size_t i, std::uint32_t j,
-                                                                      std::uint32_t p,
-                                                                    const Vec3& d, double dt_hist) {
+inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::contact(
+    std::size_t i, std::uint32_t j, std::uint32_t p, const Vec3& d, double dt_hist) {
   const double rs = r[i] + r[j];
   const double dist = std::sqrt(dot(d, d));
   const Vec3 nv = d * (1.0 / dist);
@@ -510,7 +510,8 @@ inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
     }
     const Vec3 d = x_i - x[j];
     const double rs = ri + r[j];
-    pf[p] = ptj[p] = Vec3{};
+    pf[p] = Vec3{};
+    if constexpr (kTorques) ptj[p] = Vec3{};
     if (!(dot(d, d) < rs * rs)) {
       xi[p] = Vec3{};
       continue;
@@ -684,7 +685,7 @@ void SolverState::wake_marked() {
   };
   // The marked sleepers first, then each with the sleeping particles it touches (their
   // held contact with it is about to move): the same set whatever the particles' order.
-  std::vector<std::uint32_t> marked;
+  marked.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (wake[i] && asleep[i]) marked.push_back(static_cast<std::uint32_t>(i));
     wake[i] = 0;
