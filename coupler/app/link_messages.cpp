@@ -13,7 +13,7 @@ void dem_setup(const Scene& scene, wire::DemSetup* d) {
   plumbing::to_wire(scene.dem.gravity, d->mutable_gravity());
   d->set_contact_law(scene.dem.contact_law);
   wire::ContactParams* c = d->mutable_contact();
-  c->set_k_n(scene.dem.k_n);
+  c->set_k_n(scene.dem.contact_k_n());
   c->set_restitution(scene.dem.restitution);
   c->set_friction(scene.dem.friction);
   c->set_k_t_ratio(scene.dem.k_t_ratio);

@@ -50,6 +50,9 @@ void Orchestrator::set_up() {
     state_.total_mass += state_.density[i] * state_.volume[i];
     d_max = std::max(d_max, 2.0 * r);
   }
+  if (scene_.dem.kappa_scaled_contacts)
+    log::info("coarse-grain contacts scaled by kappa = ", scene_.dem.kappa, ": k_n = ", scene_.dem.contact_k_n(),
+              " N/m");
   const Grid grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2],
                   scene_.box_lo, scene_.box_hi};
   state_.porosity.assign(grid.cells(), 1.0);

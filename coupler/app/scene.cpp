@@ -41,6 +41,20 @@ std::array<int, 3> cell_counts(SceneReader& r) {
   return out;
 }
 
+/// The kappa = (d_c/d_f)^3 every particle shares, for dem.coarse_contact_scaling: kappa
+/// (one stiffness for all contacts needs one kappa).
+double common_kappa(const std::vector<ParticleSpec>& particles) {
+  const auto kappa = [](const ParticleSpec& p) { return std::pow(p.diameter / p.fine_diameter, 3); };
+  const double k0 = kappa(particles.front());
+  for (const ParticleSpec& p : particles)
+    if (std::abs(kappa(p) - k0) > 1e-9 * k0)
+      throw InputError("dem.coarse_contact_scaling",
+                       "kappa needs one coarse ratio d_c/d_f for all particles; they have kappa " +
+                           YAML::Node(k0).as<std::string>() + " and " + YAML::Node(kappa(p)).as<std::string>() +
+                           " (use constant)");
+  return k0;
+}
+
 /// particles.fill: N particles on a regular lattice in a region (PAPER.md §4: created on
 /// a grid at the top of the box, then they fall), in lattice order.
 void read_fill(SceneReader& r, Scene& s) {
@@ -161,6 +175,11 @@ Scene read(SceneReader& r) {
   s.dem.threads = static_cast<int>(r.integer({"dem.threads", 0, 0, 1024, "OpenMP threads of the DEM service (0: its default)"}));
   s.dem.options = r.text_map({"dem.options", "options of a DEM engine with no scene keys of its own, "
                                              "passed to the DEM service as text (docs/PROTOCOL.md)"});
+  s.dem.kappa_scaled_contacts =
+      r.text({"dem.coarse_contact_scaling", "constant", {"constant", "kappa"},
+              "contacts of coarse grains: constant, dem.stiffness at every s (the paper's runs); kappa, "
+              "k_n, k_t and C_n scaled by kappa = (d_c/d_f)^3, which every particle must share (PAPER.md §1)"}) ==
+      "kappa";
 
   r.records("particles.list", 0, "particles placed one by one", [&](SceneReader& p, std::size_t i) {
     ParticleSpec ps;
@@ -194,6 +213,7 @@ Scene read(SceneReader& r) {
     }
     if (s.particles.empty())
       throw InputError("particles", "no particles: give particles.list, particles.fill or particles.file");
+    if (s.dem.kappa_scaled_contacts) s.dem.kappa = common_kappa(s.particles);
     const std::size_t listed = s.particles_file.empty() ? r.count("particles.list") : 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
       const ParticleSpec& ps = s.particles[i];

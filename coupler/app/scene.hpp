@@ -74,6 +74,14 @@ struct Scene {
     std::array<bool, 6> walls{true, true, true, true, true, true};
     int threads = 0;
     ModelOptions options;            ///< for a DEM engine's own options
+    /// Contacts of coarse grains (dem.coarse_contact_scaling): false, the scene's k_n at
+    /// every s (the paper's runs); true, k_n times kappa = (d_c/d_f)^3, the particles'
+    /// common kappa (PAPER.md §1). k_t = k_t_ratio k_n follows, and so does C_n, which the
+    /// DEM derives from the restitution and the (kappa times larger) mass.
+    bool kappa_scaled_contacts = false;
+    double kappa = 1.0;
+    /// The normal stiffness the DEM is given [N/m].
+    double contact_k_n() const { return kappa_scaled_contacts ? kappa * k_n : k_n; }
   } dem;
 
   /// The initial particles: the explicit list, then the lattice fill, or a saved bed.

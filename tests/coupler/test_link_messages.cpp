@@ -45,6 +45,30 @@ TEST(LinkMessages, DemSetupCarriesTheSceneOnce) {
   EXPECT_EQ(d.density(0), 1000.0);
 }
 
+// dem.coarse_contact_scaling: kappa multiplies the stiffness by kappa = (d_c/d_f)^3 (PAPER.md
+// §1), here (6/3)^3 = 8; the DEM's C_n and k_t follow from it. A bed of several coarse ratios
+// has no one kappa, and is refused naming the key.
+TEST(LinkMessages, KappaScaledContactsGiveTheDemKappaTimesTheStiffness) {
+  const std::vector<std::string> coarse = {"particles.list.0.fine_diameter=0.003",
+                                           "particles.list.2.fine_diameter=0.003"};
+  wire::DemSetup constant, scaled;
+  messages::dem_setup(testing::small_scene(coarse), &constant);
+  std::vector<std::string> kappa = coarse;
+  kappa.push_back("dem.coarse_contact_scaling=kappa");
+  const Scene s = testing::small_scene(kappa);
+  messages::dem_setup(s, &scaled);
+  EXPECT_EQ(constant.contact().k_n(), 1.0e4);
+  EXPECT_DOUBLE_EQ(s.dem.kappa, 8.0);
+  EXPECT_DOUBLE_EQ(scaled.contact().k_n(), 8.0e4);
+  EXPECT_EQ(scaled.contact().k_t_ratio(), constant.contact().k_t_ratio());
+  try {
+    testing::small_scene({"dem.coarse_contact_scaling=kappa"});  // kappa 1 and 8
+    FAIL() << "mixed coarse ratios were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dem.coarse_contact_scaling"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LinkMessages, FluidSetupCarriesOnlyTheChosenModelsOptionsTyped) {
   const Scene mac =
       testing::small_scene({"fluid.wall_x=free_slip", "fluid.preconditioner=jacobi",

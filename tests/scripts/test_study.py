@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""scripts/study through the real processes on a tiny bed (tests/process/tiny_bed.yaml):
+study file errors exit 2 naming the entry before anything runs; a study stopped by Ctrl-C
+keeps its finished points and goes on without rerunning them; study.csv holds the runs'
+own summary.json numbers, and every plot is written. BUILD_DIR names the build."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+STUDY = os.path.join(ROOT, "scripts", "study")
+BED = os.path.join(ROOT, "tests", "process", "tiny_bed.yaml")
+
+TINY = f"""
+name: tiny
+velocities: [0.5, 3.0]
+set: {{run.duration: 0.04, dem.threads: 1, fluid.threads: 1}}
+beds:
+  - name: b6
+    scene: {BED}
+    reference: {BED}
+variants:
+  - name: coarse
+    set: {{particles.fill.fine_diameter: 0.003}}
+"""
+
+
+def write(directory, text):
+    path = os.path.join(directory, "study.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+class BadStudies(unittest.TestCase):
+    def refused(self, text, *expected):
+        with tempfile.TemporaryDirectory() as d:
+            p = subprocess.run([STUDY, write(d, text), "--out", os.path.join(d, "out")], capture_output=True,
+                               text=True, timeout=120)
+            self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+            for e in expected:
+                self.assertIn(e, p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "out", "b6")), "a point ran before the check")
+
+    def test_an_unknown_key_names_its_entry(self):
+        self.refused(TINY + "  - name: typo\n    sett: {coupling.interval: 2.0e-3}\n",
+                     "variants[1] (typo)", "unknown key 'sett'")
+
+    def test_a_bad_override_names_the_entry_and_the_scene_key(self):
+        self.refused(TINY + "  - name: negative\n    set: {coupling.interval: -1.0}\n",
+                     "variants[1] (negative)", "coupling.interval")
+
+    def test_an_unknown_bed_is_named(self):
+        self.refused(TINY + "  - name: elsewhere\n    beds: [b7]\n", "variants[1] (elsewhere)", "unknown bed 'b7'")
+
+
+class TinyStudy(unittest.TestCase):
+    def test_it_stops_on_ctrl_c_goes_on_and_tabulates_the_runs(self):
+        with tempfile.TemporaryDirectory() as d:
+            path, out = write(d, TINY), os.path.join(d, "out")
+            # Ctrl-C once the first point has finished: the finished one is kept.
+            proc = subprocess.Popen([STUDY, path, "--out", out, "--no-plots"], stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True)
+            lines = []
+            for line in proc.stdout:
+                lines.append(line)
+                if ": done in " in line:
+                    proc.send_signal(signal.SIGINT)
+                    break
+            rest, _ = proc.communicate(timeout=60)
+            self.assertEqual(proc.returncode, 130, "".join(lines) + rest)
+            first = lines[-1].split(":")[0].lstrip("= ").strip()  # "b6 / reference / v0 = 0.5 m/s"
+            summaries = []
+            for root, _, files in os.walk(out):
+                if "summary.json" in files:
+                    with open(os.path.join(root, "summary.json")) as f:
+                        summaries.append((root, json.load(f)["status"]))
+            kept = [r for r, s in summaries if s == "ok"]
+            self.assertGreaterEqual(len(kept), 1, summaries)
+            mtimes = {r: os.stat(os.path.join(r, "summary.json")).st_mtime_ns for r in kept}
+
+            p = subprocess.run([STUDY, path, "--out", out, "--jobs", "2"], capture_output=True, text=True,
+                               timeout=300)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+            self.assertIn(f"== {first}: kept", p.stdout)
+            for r, t in mtimes.items():
+                self.assertEqual(os.stat(os.path.join(r, "summary.json")).st_mtime_ns, t, r)
+
+            with open(os.path.join(out, "study.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(len(rows), 4)
+            for r in rows:
+                self.assertEqual(r["status"], "ok", r)
+                with open(os.path.join(r["run"], "summary.json")) as f:
+                    s = json.load(f)
+                for key in ("dpdy_mean", "dpdy_std", "wall_seconds", "sim_seconds", "bed_porosity"):
+                    self.assertEqual(float(r[key]), s[key], key)
+                self.assertEqual(float(r["velocity"]), s["inflow_velocity"])
+                # s = d_c / d_f: 1 resolved, 2 for 6 mm grains standing for 3 mm.
+                self.assertAlmostEqual(float(r["s_ratio"]), 1.0 if r["config"] == "reference" else 2.0, places=9)
+                if r["config"] == "coarse":
+                    ref = next(q for q in rows if q["config"] == "reference" and q["velocity"] == r["velocity"])
+                    self.assertAlmostEqual(float(r["dev_ref"]),
+                                           (s["dpdy_mean"] - float(ref["dpdy_mean"])) / float(ref["dpdy_mean"]))
+            for name in ("study.md", "bed_b6.png", "cross_section_b6.png", "time_vs_error.png", "speedup_vs_s.png"):
+                self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
+
+
+if __name__ == "__main__":
+    unittest.main()
