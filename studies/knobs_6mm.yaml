@@ -1,13 +1,13 @@
 # Every knob of the paper's open questions against the resolved 6 mm bed at its default
 # settings (docs/STUDY.md): coupling interval, DEM step fraction, porosity scheme, gas
-# cells, drag law, scheme, linearised drag, skipping. Five velocities across lift-off
+# cells, drag law, scheme, linearised drag, skipping. Four velocities across lift-off
 # (1.39 m/s measured): fixed beds stop once steady, the others once their mean is known to
-# 1% or at 0.6 s. One thread per process, two points at a time: about 30 minutes on 2
+# 1% or at 0.4 s. One thread per process, two points at a time: about 35 minutes on 2
 # cores. Needs runs/settle_6mm/bed.h5.
 name: knobs_6mm
-velocities: [0.4, 1.0, 1.3, 1.45, 1.7]
+velocities: [0.4, 1.0, 1.3, 1.7]
 set:
-  run.duration: 0.6
+  run.duration: 0.4
   run.stop_when: {tolerance: 1.0e-2}
   dem.threads: 1
   fluid.threads: 1
