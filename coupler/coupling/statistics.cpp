@@ -12,12 +12,31 @@ namespace {
 
 constexpr std::size_t kMserBatch = 5;
 constexpr std::size_t kMinBatches = 20;
+constexpr double kSokalWindow = 5.0;
 
 /// Population variance of x about its mean `m`.
 double variance(std::span<const double> x, double m) {
   double s2 = 0.0;
   for (double v : x) s2 += (v - m) * (v - m);
   return s2 / static_cast<double>(x.size());
+}
+
+/// Sokal's integrated autocorrelation time of x about its mean `m` with variance `var` [in
+/// samples]: tau(M) = 1/2 + sum_{k=1..M} rho(k), with the smallest window M >= kSokalWindow
+/// tau(M) (Madras & Sokal 1988, J Stat Phys 50:109; Sokal 1997). A series too short for such
+/// a window (it keeps correlating to M = n / 4, as a drifting one does) gets the tau of that
+/// longest window, or n / 4 if larger: its mean is not known.
+double integrated_autocorrelation(std::span<const double> x, double m, double var) {
+  const std::size_t n = x.size(), last = n / 4;
+  if (var <= 0.0 || last < 1) return 0.5;
+  double tau = 0.5;
+  for (std::size_t lag = 1; lag <= last; ++lag) {
+    double c = 0.0;
+    for (std::size_t k = 0; k + lag < n; ++k) c += (x[k] - m) * (x[k + lag] - m);
+    tau += c / (static_cast<double>(n) * var);
+    if (static_cast<double>(lag) >= kSokalWindow * tau) return tau;
+  }
+  return std::max(tau, static_cast<double>(last));
 }
 
 }  // namespace
@@ -71,8 +90,14 @@ MeanEstimate estimate_mean(std::span<const double> x, double dt) {
   }
   const double bvar = variance(means, coupling::mean(means));
   const double bvar_sample = bvar * static_cast<double>(b) / static_cast<double>(b - 1);
-  e.standard_error = std::sqrt(bvar_sample / static_cast<double>(b));
-  e.inefficiency = var > 0.0 ? std::max(1.0, static_cast<double>(m) * bvar_sample / var) : 1.0;
+  const double batch_se = std::sqrt(bvar_sample / static_cast<double>(b));
+  // Batches of sqrt(n) samples shorter than the correlation (a slugging bed's period) make
+  // batch means read low; the autocorrelation estimate does not, but scatters more. The
+  // larger of the two is the one trusted.
+  const double g_acf = 2.0 * integrated_autocorrelation(x, e.mean, var);
+  const double acf_se = std::sqrt(var * g_acf / static_cast<double>(x.size()));
+  e.standard_error = std::max(batch_se, acf_se);
+  e.inefficiency = var > 0.0 ? std::max({1.0, static_cast<double>(m) * bvar_sample / var, g_acf}) : 1.0;
   e.effective_samples = static_cast<double>(x.size()) / e.inefficiency;
   e.correlation_time = 0.5 * e.inefficiency * dt;
   return e;

@@ -9,11 +9,17 @@
 //   MSER(d) = sum_{i>d} (y_i - mean_{i>d} y)^2 / (m - d)^2,   d <= m / 2,
 // is where the transient ends: what it drops buys more precision than the samples cost.
 //
-// Standard error: non-overlapping batch means (e.g. Flyvbjerg & Petersen 1989, J Chem Phys
-// 91:461): b = floor(sqrt(n)) batches of m = n / b samples, SE = sd(batch means) / sqrt(b).
-// The statistical inefficiency g = m var(batch means) / var(x) (1 for independent samples)
-// gives the effective number of samples n / g and the integrated correlation time
-// g dt / 2. For an AR(1) series of lag-one correlation phi, g = (1 + phi) / (1 - phi).
+// Standard error: the larger of two estimates of the statistical inefficiency g (samples
+// per independent sample; 1 for independent samples, (1 + phi) / (1 - phi) for an AR(1)
+// series of lag-one correlation phi), each giving SE = sqrt(var(x) g / n):
+//  - non-overlapping batch means (e.g. Flyvbjerg & Petersen 1989, J Chem Phys 91:461):
+//    b = floor(sqrt(n)) batches of m = n / b samples, g = m var(batch means) / var(x);
+//  - the integrated autocorrelation time with Sokal's automatic window (Madras & Sokal
+//    1988): g = 2 tau_int, tau_int = 1/2 + sum_{k<=M} rho(k), M the smallest >= 5 tau_int.
+// Batch means read low when the correlation is long against a batch (AR(1), phi = 0.98,
+// n = 4000: 0.66 of the true SE; a slugging bed, 0.8); the autocorrelation estimate is not
+// biased there but scatters more (+-22%). g gives the effective number of samples n / g and
+// the integrated correlation time g dt / 2.
 #include <cstddef>
 #include <span>
 #include <string>
@@ -33,8 +39,8 @@ struct MeanEstimate {
 /// The first sample after the start-up transient of `x` (MSER-5; 0 for fewer than 10 samples).
 std::size_t transient_end(std::span<const double> x);
 
-/// The mean of `x` (samples `dt` [s] apart) with its batch-means standard error. Fewer than
-/// 4 samples give a standard error of infinity.
+/// The mean of `x` (samples `dt` [s] apart) with its standard error (the larger of batch
+/// means and the autocorrelation estimate). Fewer than 4 samples give infinity.
 MeanEstimate estimate_mean(std::span<const double> x, double dt);
 
 /// The stop criterion of run.stop_when for one series.

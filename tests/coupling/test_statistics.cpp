@@ -49,6 +49,28 @@ TEST(Statistics, BatchMeansGiveTheStandardErrorAndCorrelationTimeOfAnAr1Series) 
   EXPECT_NEAR(w.standard_error, 1.0 / std::sqrt(static_cast<double>(n)), 0.2 / std::sqrt(static_cast<double>(n)));
 }
 
+TEST(Statistics, ALongCorrelationAgainstTheBatchesIsNotReadLow) {
+  // phi = 0.98 (g = 99, a correlation of about 50 samples) over n = 4000: batches of 63
+  // samples are about one correlation length, and batch means alone read 0.66 of the true
+  // SE on average (40 series in a Python check of the same estimator). The autocorrelation
+  // estimate is unbiased there and scatters by 22%: every one of the 8 series here within
+  // [0.55, 1.7] (three of its standard deviations, skewed as a variance is), their mean
+  // within 0.85 to 1.25 of theory (8 series: 8% scatter of the mean, plus the bias of the
+  // window).
+  const double phi = 0.98;
+  const std::size_t n = 4000;
+  const double se = std::sqrt((1.0 + phi) / (1.0 - phi) / (1.0 - phi * phi) / static_cast<double>(n));
+  double sum = 0.0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const double r = estimate_mean(ar1(n, 0.0, phi, seed), 1e-3).standard_error / se;
+    EXPECT_GT(r, 0.55) << seed;
+    EXPECT_LT(r, 1.7) << seed;
+    sum += r;
+  }
+  EXPECT_GT(sum / 8.0, 0.85);
+  EXPECT_LT(sum / 8.0, 1.25);
+}
+
 TEST(Statistics, TheTransientOfAStepEndsWhereTheStepDoes) {
   std::vector<double> x(1000);
   for (std::size_t k = 0; k < x.size(); ++k) x[k] = k < 100 ? 10.0 : 1.0 + (k % 2 ? 0.01 : -0.01);
