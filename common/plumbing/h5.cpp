@@ -72,6 +72,8 @@ void double_attribute(hid_t obj, const std::string& name, double value) {
 
 }  // namespace
 
+std::string frame_group(std::size_t index) { return "/frames/" + std::to_string(index); }
+
 RunFile::RunFile(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -146,7 +148,7 @@ void RunFile::write(const std::string& path, const double* data, const std::vect
 
 void RunFile::write_frame(std::size_t index, double time, const FrameParticles& p,
                           const FrameFields* f) {
-  const std::string base = "/frames/" + std::to_string(index);
+  const std::string base = frame_group(index);
   const hsize_t n = p.radius.size();
   write_dataset(file_, base + "/particles/position", &p.position.data()->x, {n, 3});
   write_dataset(file_, base + "/particles/velocity", &p.velocity.data()->x, {n, 3});

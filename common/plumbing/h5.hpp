@@ -27,6 +27,9 @@ struct FrameFields {
   const std::vector<double>& pressure;    ///< [Pa]
 };
 
+/// The group of frame `index` in run.h5 ("/frames/<index>"), for the file's readers too.
+std::string frame_group(std::size_t index);
+
 class RunFile {
  public:
   /// Creates (or truncates) the file at `path`.

@@ -10,6 +10,7 @@
 #include "coupling/measure.hpp"
 #include "coupling/statistics.hpp"
 #include "plumbing/h5.hpp"
+#include "plumbing/xdmf.hpp"
 
 namespace cgc::coupler {
 namespace {
@@ -24,13 +25,14 @@ Json vec(const Vec3& v) {
   return Json::array({v.x, v.y, v.z});
 }
 
-/// Writes `j` to `path` atomically: a temporary file, then a rename.
-void write_json(const Json& j, const std::string& path) {
+/// Writes `text` to `path` atomically: a temporary file, then a rename, so that a killed
+/// run leaves the previous version whole.
+void write_text(const std::string& text, const std::string& path) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);
     if (!f) throw RunError("cannot write '" + tmp + "'");
-    f << j.dump(2) << "\n";
+    f << text;
     if (!f) throw RunError("cannot write '" + tmp + "'");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
@@ -79,12 +81,15 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
     const double g = coupling::probe_pressure_gradient(
         grid_, s.gas.pressure, scene_.measure.probe_low, scene_.measure.probe_high);
     run_->append("bed_pressure_gradient", g);
+    const double drop = coupling::domain_pressure_drop(grid_, s.gas.pressure);
+    run_->append("bed_pressure_drop", drop);
     const double eps = coupling::slab_porosity(grid_, p.position, s.volume,
                                                scene_.measure.probe_low, scene_.measure.probe_high);
     run_->append("bed_porosity", eps);
     s.series.porosity.push_back(eps);
     s.series.rms_speed.push_back(rms_speed(s));
     s.series.pressure_gradient.push_back(g);
+    s.series.pressure_drop.push_back(drop);
     s.series.time.push_back(time_.seconds(s.tick));
     s.series.bed_height.push_back(p.bed_height);
   }
@@ -103,7 +108,12 @@ void Recorder::write_frame(CouplerState& s) {
   const plumbing::FrameParticles p{s.particles.position, s.particles.velocity, s.particles.radius};
   const plumbing::FrameFields f{grid_.nx,   grid_.ny,       grid_.nz,
                                 s.porosity, s.gas.velocity, s.gas.pressure};
-  run_->write_frame(run_->frames_written(), time_.seconds(s.tick), p, &f);
+  const double t = time_.seconds(s.tick);
+  run_->write_frame(run_->frames_written(), t, p, &f);
+  // The index after the frame it names, so that every frame it names is on disk.
+  frames_.push_back({t, p.radius.size()});
+  write_text(plumbing::xdmf_document("run.h5", frames_, scene_.needs_fluid() ? &grid_ : nullptr),
+             out_dir_ + "/run.xdmf");
   s.costs.output += since(t0);
 }
 
@@ -188,19 +198,24 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
         {"max_final_residual", s.stats.residual_max}};
   }
   if (!s.series.pressure_gradient.empty()) {
-    // Means (and the gradient's standard deviation) over the second half of the run
+    // Means (and the pressure's standard deviations) over the second half of the run
     // (PAPER.md: time mean with one standard deviation).
     const double end = time_.seconds(s.tick);
     const auto half = [&](const std::vector<double>& x) {
       return coupling::second_half(s.series.time, x, end);
     };
-    const std::vector<double> g = half(s.series.pressure_gradient);
-    j["dpdy_mean"] = coupling::mean(g);
-    j["dpdy_std"] = coupling::sample_std(g);
+    const auto mean_std = [&](const std::string& key, const std::vector<double>& x) {
+      const std::vector<double> kept = half(x);
+      j[key + "_mean"] = coupling::mean(kept);
+      j[key + "_std"] = coupling::sample_std(kept);
+      return kept;
+    };
+    const std::vector<double> g = mean_std("dpdy", s.series.pressure_gradient);
     // The precision of that mean: batch means over the same samples (coupling/statistics.hpp).
     const coupling::MeanEstimate ge = coupling::estimate_mean(g, time_.coupling_interval());
     j["dpdy_sem"] = ge.standard_error;
     j["dpdy_correlation_time"] = ge.correlation_time;
+    mean_std("pressure_drop", s.series.pressure_drop);
     j["bed_porosity"] = coupling::mean(half(s.series.porosity));
     // A lift-off indicator: a fixed bed is still, a fluidised one stirs.
     j["rms_speed_mean"] = coupling::mean(half(s.series.rms_speed));
@@ -301,7 +316,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
                                      {"final_velocity", vec(p.velocity[i])}};
     }
   }
-  write_json(j, out_dir_ + "/summary.json");
+  write_text(j.dump(2) + "\n", out_dir_ + "/summary.json");
 }
 
 }  // namespace cgc::coupler

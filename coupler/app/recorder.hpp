@@ -1,17 +1,20 @@
 #pragma once
 // The run's output (README "Output"): run.h5 (attributes, one series row per coupling
-// step, frames), bed.h5 at the end, summary.json, and the progress lines. It measures what
-// the series hold (coupling/measure.hpp) and keeps the bed series in CouplerState.
+// step, frames) with its XDMF index run.xdmf, bed.h5 at the end, summary.json, and the
+// progress lines. It measures what the series hold (coupling/measure.hpp) and keeps the
+// bed series in CouplerState.
 #include <chrono>
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "app/scene.hpp"
 #include "app/services.hpp"
 #include "app/state.hpp"
 #include "core/grid.hpp"
 #include "core/ticks.hpp"
+#include "plumbing/xdmf.hpp"
 
 namespace cgc::plumbing {
 class RunFile;
@@ -42,7 +45,8 @@ class Recorder {
   /// Appends one row of every series for the state at state.tick; `fluid_force` [N] is the
   /// fluid force on each particle over the last step (empty: none).
   void record(CouplerState& state, std::span<const Vec3> fluid_force);
-  /// Writes a frame of the particles and, in a fluid run, the fields; flushes run.h5.
+  /// Writes a frame of the particles and, in a fluid run, the fields; flushes run.h5 and
+  /// rewrites run.xdmf to name it.
   void write_frame(CouplerState& state);
   /// Writes bed.h5: the particles now, in the layout `particles.file` reads.
   void write_bed(const CouplerState& state) const;
@@ -64,6 +68,7 @@ class Recorder {
   TimeBase time_;
   Tick end_tick_ = 0;
   std::unique_ptr<plumbing::RunFile> run_;
+  std::vector<plumbing::XdmfFrame> frames_;  ///< those in run.h5, for run.xdmf
   Clock::time_point start_, last_progress_;
 };
 

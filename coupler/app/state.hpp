@@ -16,6 +16,7 @@ namespace cgc::coupler {
 struct BedSeries {
   std::vector<double> time;               ///< [s]
   std::vector<double> pressure_gradient;  ///< between the probes [Pa/m]
+  std::vector<double> pressure_drop;      ///< over the gas domain, base to top [Pa]
   std::vector<double> porosity;           ///< of the slab between the probes [-]
   std::vector<double> rms_speed;          ///< [m/s]
   std::vector<double> bed_height;         ///< [m]

@@ -23,6 +23,12 @@ double probe_pressure_gradient(const Grid& grid, std::span<const double> pressur
          (y_high - y_low);
 }
 
+double domain_pressure_drop(const Grid& grid, std::span<const double> pressure) {
+  // The box's floor and lid lie beyond the outer centres: plane_pressure takes those
+  // layers there exactly, with no interpolation weight to round.
+  return plane_pressure(grid, pressure, grid.lo.y) - plane_pressure(grid, pressure, grid.hi.y);
+}
+
 double slab_porosity(const Grid& grid, std::span<const Vec3> position,
                      std::span<const double> volume, double y_low, double y_high) {
   double solid = 0.0;

@@ -1,8 +1,8 @@
 #pragma once
 // What the coupler measures on a run (README "Output", summary.json): the bed pressure
-// gradient between two probe planes, the porosity of the slab between them, the rms
-// particle speed, and the statistics of a series over the second half of a run. Pure
-// functions on plain arrays.
+// gradient between two probe planes, the pressure drop over the whole gas domain, the
+// porosity of the slab between the probes, the rms particle speed, and the statistics of
+// a series over the second half of a run. Pure functions on plain arrays.
 #include <span>
 #include <vector>
 
@@ -20,6 +20,11 @@ double plane_pressure(const Grid& grid, std::span<const double> pressure, double
 /// when the pressure falls upwards (as the Ergun equation gives it).
 double probe_pressure_gradient(const Grid& grid, std::span<const double> pressure, double y_low,
                                double y_high);
+
+/// The pressure drop over the whole gas domain [Pa]: the mean pressure over the lowest
+/// layer of cell centres minus that over the highest (positive when the pressure falls
+/// upwards).
+double domain_pressure_drop(const Grid& grid, std::span<const double> pressure);
 
 /// Porosity of the slab `y_low` <= y < `y_high` over the box's x-z extent, counting each
 /// particle's volume `volume[i]` [m^3] where its centre lies [-]. A slab many diameters

@@ -58,6 +58,10 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   const auto dpdy = plumbing::read_dataset(h5, "/series/bed_pressure_gradient", "run.h5").values;
   ASSERT_EQ(dpdy.size(), 4u);
   for (int step = 0; step <= 3; ++step) EXPECT_NEAR(dpdy[step], 100.0 * (step + 1), 1e-9);
+  // Over the domain: from the centres at 0.01 m to those at 0.07 m.
+  const auto drop = plumbing::read_dataset(h5, "/series/bed_pressure_drop", "run.h5").values;
+  ASSERT_EQ(drop.size(), 4u);
+  for (int step = 0; step <= 3; ++step) EXPECT_NEAR(drop[step], 6.0 * (step + 1), 1e-9);
   const auto t = plumbing::read_dataset(h5, "/series/time", "run.h5").values;
   EXPECT_EQ(t, (std::vector<double>{0.0, 1e-3, 2e-3, 3e-3}));
   const auto f = plumbing::read_dataset(h5, "/series/particle_1/fluid_force", "run.h5");
@@ -86,6 +90,8 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   // Second half of 3 ms: the rows at 2 and 3 ms (gradients 300, 400).
   EXPECT_NEAR(j["dpdy_mean"].get<double>(), 350.0, 1e-9);
   EXPECT_NEAR(j["dpdy_std"].get<double>(), std::sqrt(2.0 * 50.0 * 50.0), 1e-9);
+  EXPECT_NEAR(j["pressure_drop_mean"].get<double>(), 21.0, 1e-9);  // drops 18, 24
+  EXPECT_NEAR(j["pressure_drop_std"].get<double>(), std::sqrt(2.0 * 3.0 * 3.0), 1e-9);
   EXPECT_NEAR(j["rms_speed_mean"].get<double>(), 0.5 * (std::sqrt(0.02) + std::sqrt(0.03)), 1e-12);
   EXPECT_EQ(j["coupling"]["porosity_scheme"], "divided");
   EXPECT_NEAR(j["per_step_ms"]["dem"].get<double>(), 0.5 * 1e3 / 3, 1e-9);

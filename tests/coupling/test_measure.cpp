@@ -41,6 +41,15 @@ TEST(Measure, ProbeGradientIsPositiveWhenThePressureFallsUpwards) {
   EXPECT_NEAR(probe_pressure_gradient(kGrid, q, 0.2, 0.7), -10.0, 1e-9);
 }
 
+TEST(Measure, DomainPressureDropIsBetweenTheOuterLayersOfCentres) {
+  // The lowest centres at y = 0.05, the highest at 0.95; the horizontal term cancels.
+  const std::vector<double> p = linear_pressure(2000.0, 1234.5);
+  const double drop = 1234.5 * (0.95 - 0.05);
+  EXPECT_NEAR(domain_pressure_drop(kGrid, p), drop, 1e-12 * drop);
+  const std::vector<double> q = linear_pressure(0.0, -10.0);  // rising upwards: negative
+  EXPECT_NEAR(domain_pressure_drop(kGrid, q), -10.0 * 0.9, 1e-12 * 9.0);
+}
+
 TEST(Measure, SlabPorosityCountsCentresInsideTheSlab) {
   // Slab 0.2 <= y < 0.4 over 0.2 x 0.3 m: volume 0.012 m^3.
   const std::vector<Vec3> x{{0.1, 0.25, 0.1}, {0.1, 0.2, 0.1}, {0.1, 0.4, 0.1}, {0.1, 0.1, 0.1}};
