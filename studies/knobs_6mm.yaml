@@ -22,7 +22,9 @@ variants:
     set: {coupling.interval: 2.0e-3}
   - name: step_fraction_0.02
     set: {dem.time_step_fraction: 0.02}
-  - name: step_fraction_0.2
+  - name: step_fraction_0.1
+    set: {dem.time_step_fraction: 0.1}
+  - name: step_fraction_0.2   # above the DEM's stable bound: refused, with the largest value it allows
     set: {dem.time_step_fraction: 0.2}
   - name: porosity_centre
     set: {coupling.porosity_scheme: centre}
