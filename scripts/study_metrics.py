@@ -16,30 +16,31 @@ def fixed_bed(mean, std):
 
 def lift_off_velocity(velocities, gradients, weight, fixed):
     """The inflow velocity at which a measured curve reaches the bed weight, and how it was
-    read ("crossing" or "fit"); (None, "") when the curve does not say.
+    read ("fit" or "crossing"); (None, "") when the curve does not say.
 
     `fixed[i]` says whether point i is a fixed bed (its gradient steady). Sorted by
-    velocity: where a fixed point is followed by one at or above `weight`, the velocity is
-    interpolated linearly between the two ("crossing"). A fluidised bed's time-mean
-    gradient often stays below the weight (the probes sit in the rain of a slugging bed),
-    so the curve need not cross: then the fixed-bed branch (the fixed points before the
-    first fluidised one, at least two) is fitted by the Ergun form a v + b v^2 (least
-    squares) and solved for the weight, within the last fixed and the first fluidised
-    velocity ("fit")."""
+    velocity, the fixed-bed branch is the fixed points before the first fluidised one or
+    the first at or above `weight`. With two or more, the branch is fitted by the Ergun
+    form a v + b v^2 (least squares) and solved for the weight ("fit"), within the last
+    fixed velocity and the next one: that follows the curve's bend, where a straight line
+    from the last fixed point to a fluidised one cuts the corner (and a slugging bed's
+    time-mean gradient, the probes in its rain, may stay below the weight). With one fixed
+    point followed by one at or above the weight, the two are interpolated linearly
+    ("crossing")."""
     points = sorted(zip(velocities, gradients, fixed))
-    for i, (v, g, _) in enumerate(points):
-        if g >= weight:
-            if i > 0 and points[i - 1][2]:
-                v0, g0, _ = points[i - 1]
-                return v0 + (v - v0) * (weight - g0) / (g - g0), "crossing"
-            break
     branch = []
     for v, g, f in points:
-        if not f:
+        if not f or g >= weight:
             break
         branch.append((v, g))
-    if len(branch) < 2 or len(branch) == len(points):
+    if len(branch) == len(points) or not branch:
         return None, ""
+    after = points[len(branch)]
+    if len(branch) == 1:
+        if after[1] < weight:
+            return None, ""
+        (v0, g0), (v1, g1) = branch[0], after[:2]
+        return v0 + (v1 - v0) * (weight - g0) / (g1 - g0), "crossing"
     # Least squares of g = a v + b v^2: the normal equations of the two unknowns.
     s2 = sum(v ** 2 for v, _ in branch)
     s3 = sum(v ** 3 for v, _ in branch)
@@ -49,7 +50,7 @@ def lift_off_velocity(velocities, gradients, weight, fixed):
     det = s2 * s4 - s3 * s3
     a, b = (g1 * s4 - g2 * s3) / det, (s2 * g2 - s3 * g1) / det
     v_fit = (-a + math.sqrt(a * a + 4 * b * weight)) / (2 * b) if b > 0 else weight / a
-    return min(max(v_fit, branch[-1][0]), points[len(branch)][0]), "fit"
+    return min(max(v_fit, branch[-1][0]), after[0]), "fit"
 
 
 def ergun_lift_off(d, eps, rho_g, eta, weight):

@@ -34,6 +34,8 @@ variants:
     set: {fluid.cells: [5, 15, 5]}
   - name: cells_0.5cm
     set: {fluid.cells: [20, 60, 20]}
+  - name: cells_0.5cm_0.25ms   # the gas step of 0.5 cm cells within the explicit viscous limit
+    set: {fluid.cells: [20, 60, 20], coupling.interval: 2.5e-4}
   - name: drag_gidaspow
     set: {coupling.drag_law: gidaspow}
   - name: scheme_parallel

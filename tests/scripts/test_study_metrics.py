@@ -10,33 +10,32 @@ import study_metrics as m  # noqa: E402
 
 
 class LiftOff(unittest.TestCase):
-    def test_a_crossing_is_interpolated_between_the_fixed_point_and_the_next(self):
-        # g = 1000 v on the fixed branch, a point above the weight 1300 at 1.6: the line
-        # between (1.2, 1200) and (1.6, 1600) meets it at 1.3.
-        v = [0.4, 0.8, 1.2, 1.6, 2.0]
-        g = [400.0, 800.0, 1200.0, 1600.0, 1300.0]
-        self.assertEqual(m.lift_off_velocity(v, g, 1300.0, [True, True, True, False, False])[1], "crossing")
-        self.assertAlmostEqual(m.lift_off_velocity(v, g, 1300.0, [True, True, True, False, False])[0], 1.3,
-                               places=12)
-
-    def test_the_order_of_the_points_does_not_matter(self):
-        v, g = [1.6, 0.4, 1.2, 0.8], [1600.0, 400.0, 1200.0, 800.0]
-        self.assertAlmostEqual(m.lift_off_velocity(v, g, 1000.0, [False, True, True, True])[0], 1.0, places=12)
-
-    def test_without_a_crossing_the_ergun_form_of_the_fixed_branch_is_solved(self):
-        # A fixed branch of exactly g = 300 v + 2800 v^2 (the 6 mm bed's shape), fluidised
-        # points whose mean stays at 0.9 of the weight 5800: the root of 300 v + 2800 v^2 =
-        # 5800, computed here by the quadratic formula.
+    def test_the_ergun_form_of_the_fixed_branch_is_solved_for_the_weight(self):
+        # A fixed branch of exactly g = 300 v + 2800 v^2 (the 6 mm bed's shape), then
+        # fluidised points above the weight and at 0.9 of it: the root of
+        # 300 v + 2800 v^2 = 5800, computed here by the quadratic formula.
         curve = lambda v: 300 * v + 2800 * v * v  # noqa: E731
-        v = [0.4, 0.8, 1.2, 1.6, 1.8]
-        g = [curve(x) for x in v[:3]] + [0.9 * 5800, 0.9 * 5800]
         root = (-300 + math.sqrt(300 ** 2 + 4 * 2800 * 5800)) / (2 * 2800)
-        got, how = m.lift_off_velocity(v, g, 5800.0, [True, True, True, False, False])
-        self.assertEqual(how, "fit")
-        self.assertAlmostEqual(got, root, places=9)
-        # The answer lies between the last fixed and the first fluidised velocity.
-        self.assertAlmostEqual(m.lift_off_velocity(v[:3] + [1.3], g[:3] + [5000.0], 5800.0,
-                                                   [True, True, True, False])[0], 1.3, places=12)
+        v = [0.4, 0.8, 1.2, 1.6, 1.8]
+        for tail in ([7000.0, 6500.0], [0.9 * 5800, 0.9 * 5800]):
+            g = [curve(x) for x in v[:3]] + tail
+            got, how = m.lift_off_velocity(v, g, 5800.0, [True, True, True, False, False])
+            self.assertEqual(how, "fit")
+            self.assertAlmostEqual(got, root, places=9)
+        # The order of the points does not matter.
+        g = [curve(x) for x in v[:3]] + [7000.0, 6500.0]
+        self.assertAlmostEqual(m.lift_off_velocity(v[::-1], g[::-1], 5800.0, [False, False, True, True, True])[0],
+                               root, places=9)
+
+    def test_the_answer_lies_between_the_last_fixed_and_the_next_velocity(self):
+        v, g = [0.4, 0.8, 1.2, 1.3], [400.0, 800.0, 1200.0, 5000.0]
+        self.assertAlmostEqual(m.lift_off_velocity(v, g, 5800.0, [True, True, True, False])[0], 1.3, places=12)
+
+    def test_one_fixed_point_and_one_above_the_weight_are_interpolated(self):
+        # The line between (1.2, 1200) and (1.6, 1600) meets 1300 at 1.3.
+        got, how = m.lift_off_velocity([1.2, 1.6], [1200.0, 1600.0], 1300.0, [True, False])
+        self.assertEqual(how, "crossing")
+        self.assertAlmostEqual(got, 1.3, places=12)
 
     def test_a_curve_that_does_not_bracket_lift_off_has_no_answer(self):
         self.assertEqual(m.lift_off_velocity([0.4, 0.8], [400.0, 800.0], 1000.0, [True, True]), (None, ""))
