@@ -9,7 +9,7 @@ would have cost at the same speed: the run's own cost per coupling step (summary
 per_step_ms: dem, fluid, mapping, forces, messaging) times the steps of FIXED_SECONDS, plus
 what the run spent outside its steps. Then, for every run that was not steady, the
 standard error of the mean of the bed pressure gradient after the detected transient by
-the coupler (batch means) beside two estimates computed here, independently: the
+the coupler (the larger of batch means and its own Sokal estimate) beside two estimates computed here, independently: the
 autocorrelation integrated with Sokal's automatic window (M >= 5 tau_int) and the
 Flyvbjerg-Petersen blocking levels (pairs averaged at each level, while 8 blocks remain).
 """
@@ -69,7 +69,7 @@ def main():
             unsteady.append((d, s))
     print(f"| all | | | | | {total:.0f} ({total / 60:.1f} min) | {total_fixed:.0f} ({total_fixed / 60:.1f} min) |")
     if unsteady:
-        print("\nstandard error of the mean after the transient: coupler (batch means), Sokal window, blocking levels")
+        print("\nstandard error of the mean after the transient: coupler (larger of batch means and Sokal), Sokal window, blocking levels")
     for d, s in unsteady:
         e = s["stop"]["series"]["bed_pressure_gradient"]
         with h5py.File(os.path.join(folder, d, "run.h5")) as f:
