@@ -58,6 +58,29 @@ class BadStudies(unittest.TestCase):
         self.refused(TINY + "  - name: elsewhere\n    beds: [b7]\n", "variants[1] (elsewhere)", "unknown bed 'b7'")
 
 
+class RefusedPoints(unittest.TestCase):
+    def test_a_point_the_dem_refuses_is_reported_with_its_message_and_kept(self):
+        # A DEM step of 0.2 contact times exceeds the DEM's stable bound for a packing: the
+        # DEM service refuses it at the handshake (bad_input, naming the key and the largest
+        # value it allows). The study exits 1, lists the point with that message, and does
+        # not run it again for the same scene.
+        text = TINY.replace("velocities: [0.5, 3.0]", "velocities: [0.5]") + (
+            "  - name: too_long\n    set: {dem.time_step_fraction: 0.2}\n")
+        with tempfile.TemporaryDirectory() as d:
+            path, out = write(d, text), os.path.join(d, "out")
+            first = subprocess.run([STUDY, path, "--out", out, "--no-plots"], capture_output=True, text=True,
+                                   timeout=300)
+            self.assertEqual(first.returncode, 1, first.stdout + first.stderr)
+            with open(os.path.join(out, "study.md")) as f:
+                md = f.read()
+            self.assertIn("b6 / too_long / v0 = 0.5 m/s: bad_input: dem.time_step_fraction", md)
+            again = subprocess.run([STUDY, path, "--out", out, "--no-plots"], capture_output=True, text=True,
+                                   timeout=300)
+            self.assertEqual(again.returncode, 1, again.stdout + again.stderr)
+            self.assertIn("b6 / too_long / v0 = 0.5 m/s: kept", again.stdout)
+            self.assertIn("study tiny: 3 points, 3 finished before", again.stdout)
+
+
 class TinyStudy(unittest.TestCase):
     def test_it_stops_on_ctrl_c_goes_on_and_tabulates_the_runs(self):
         with tempfile.TemporaryDirectory() as d:
