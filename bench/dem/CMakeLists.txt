@@ -5,3 +5,6 @@ cgc_add_bench(bench_dem
   SOURCES bench_dem.cpp
   LIBS dem_core cgc_core)
 target_compile_definitions(bench_dem PRIVATE CGC_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# bench/dem/peers/run: one timed window of dem::Solver on a bed from a LAMMPS data file.
+add_executable(cgc_window peers/cgc_window.cpp)
+target_link_libraries(cgc_window PRIVATE dem_core cgc_core cgc_warnings)
