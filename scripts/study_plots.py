@@ -6,8 +6,9 @@
 - time_vs_error.png: one point per bed and configuration, wall time (log) against the error
   below lift-off (against the reference, or against Ergun without one), the Pareto front
   drawn and the references marked;
-- speedup_vs_s.png: T_ref / T against the coarse ratio s beside the paper's Table 3 and the
-  ideal s^4.5 of constant stiffness (when a study has coarse beds with references);
+- speedup_vs_s.png: T_ref / T against the coarse ratio s beside the paper's Table 3, the
+  ideal s^4.5 of constant stiffness (s^3 fewer grains, s^1.5 longer steps) and the s^3 of
+  kappa-scaled contacts (when a study has coarse beds with references);
 - cross_section_<bed>.png: a slice through the bed in its last frame, particles coloured by
   their vertical velocity (the paper's figure 6), at the bed's highest velocity."""
 import os
@@ -96,6 +97,8 @@ def plot_speedup(plt, path, lines):
     top = max(6.0, max(p[0] for p in pts))
     s = [1 + (top - 1) * i / 100 for i in range(101)]
     ax.plot(s, [x ** 4.5 for x in s], "--", color="grey", label="ideal s^4.5 (constant stiffness)")
+    # kappa-scaled contacts keep the fine grains' contact time: only the count falls.
+    ax.plot(s, [x ** 3 for x in s], ":", color="grey", label="ideal s^3 (kappa-scaled contacts)")
     ax.set_yscale("log")
     ax.set_xlabel("coarse ratio s = d_c / d_f")
     ax.set_ylabel("T_ref / T_CGM")
