@@ -129,6 +129,8 @@ class TinyStudy(unittest.TestCase):
                     ref = next(q for q in rows if q["config"] == "reference" and q["velocity"] == r["velocity"])
                     self.assertAlmostEqual(float(r["dev_ref"]),
                                            (s["dpdy_mean"] - float(ref["dpdy_mean"])) / float(ref["dpdy_mean"]))
+            with open(os.path.join(out, "study.md")) as f:
+                self.assertIn("Cheapest on bed b6: within 2% below lift-off:", f.read())
             for name in ("study.md", "bed_b6.png", "cross_section_b6.png", "time_vs_error.png", "speedup_vs_s.png"):
                 self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
 
