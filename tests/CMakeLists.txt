@@ -35,8 +35,10 @@ add_test(NAME scene_reference_is_current
          COMMAND sh -c "\"$1\" --describe | diff -u \"$2\" - || { echo 'docs/SCENES.md is stale: run coupler --describe > docs/SCENES.md'; exit 1; }"
                  check $<TARGET_FILE:coupler> ${PROJECT_SOURCE_DIR}/docs/SCENES.md)
 
-# The Python scripts: the study's metrics on synthetic data, and scripts/study through the
-# real processes (Debian's python3, which has h5py, yaml and matplotlib).
+# The Python scripts: the study's metrics and the stability classes on synthetic data, and
+# scripts/study through the real processes (Debian's python3, which has h5py, yaml and
+# matplotlib).
 add_test(NAME study_metrics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_metrics.py)
+add_test(NAME stability_classify COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stability_classify.py)
 add_test(NAME study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study.py)
 set_tests_properties(study PROPERTIES ENVIRONMENT "BUILD_DIR=${PROJECT_BINARY_DIR}" LABELS process RUN_SERIAL TRUE)

@@ -54,6 +54,18 @@ class BadStudies(unittest.TestCase):
         self.refused(TINY + "  - name: negative\n    set: {coupling.interval: -1.0}\n",
                      "variants[1] (negative)", "coupling.interval")
 
+    def test_a_grid_that_is_not_lists_of_values_is_refused(self):
+        self.refused(TINY + "grid: {coupling.interval: 2.0e-3}\n", "'grid' must map scene keys")
+
+    def test_a_grid_adds_a_variant_per_combination(self):
+        # 2 x 2 values: 4 variants, each at 2 velocities, beside the reference and 'coarse'.
+        text = TINY + "grid: {coupling.interval: [1.0e-3, 2.0e-3], dem.time_step_fraction: [0.05, 0.1]}\n"
+        with tempfile.TemporaryDirectory() as d:
+            p = subprocess.run([STUDY, write(d, text), "--out", os.path.join(d, "out"), "--report", "--no-plots"],
+                               capture_output=True, text=True, timeout=120)
+            self.assertIn("study tiny: 12 points", p.stdout)
+            self.assertIn("| b6 | interval=0.002,time_step_fraction=0.1 | 0.5 | not run |", p.stdout)
+
     def test_an_unknown_bed_is_named(self):
         self.refused(TINY + "  - name: elsewhere\n    beds: [b7]\n", "variants[1] (elsewhere)", "unknown bed 'b7'")
 
