@@ -50,7 +50,8 @@ def plot_bed(plt, path, bed, rows):
     ax.set_xlabel("inflow velocity v0 [m/s]")
     ax.set_ylabel("bed pressure gradient [Pa/m]")
     ax.set_title(f"bed {bed}")
-    ax.legend(fontsize=8)
+    if ok:
+        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
