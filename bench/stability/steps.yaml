@@ -1,10 +1,10 @@
 # Stability map of the two steps (docs/STABILITY.md): the DEM step as a fraction of the
 # contact time against the coupling interval (= the gas step), on the resolved 6 mm bed
-# below lift-off (0.8 m/s) and bubbling (1.8 m/s), 0.25 s each from the settled bed.
+# bubbling at 1.8 m/s (1.3 x lift-off), 0.25 s each from the settled bed.
 #   scripts/study bench/stability/steps.yaml --jobs 2 && bench/stability/classify.py bench/stability/steps.yaml
-# About 15 minutes on 2 cores. Needs runs/settle_6mm/bed.h5.
+# About 10 minutes on 2 cores. Needs runs/settle_6mm/bed.h5.
 name: stability_steps
-velocities: [0.8, 1.8]
+velocities: [1.8]
 set:
   run.duration: 0.25
   dem.threads: 1
@@ -15,4 +15,4 @@ beds:
     reference: scenes/bed_6mm.yaml
 grid:
   dem.time_step_fraction: [0.02, 0.05, 0.1, 0.2]
-  coupling.interval: [5.0e-4, 1.0e-3, 2.0e-3, 4.0e-3, 8.0e-3]
+  coupling.interval: [1.0e-3, 2.0e-3, 4.0e-3, 8.0e-3]
