@@ -35,3 +35,8 @@ variants:
   - name: constant_k
   - name: kappa_k
     set: {dem.coarse_contact_scaling: kappa}
+  # The resolved 2-4 mm beds map porosity by the centre scheme (coupling.porosity_scheme
+  # auto: grains of at most 0.4 cells), the 6 mm coarse grains by the smoothed one; this
+  # variant compares like with like.
+  - name: constant_k_centre
+    set: {coupling.porosity_scheme: centre}
