@@ -36,11 +36,16 @@ def check_or_exit(scene, sets):
     return fields
 
 
-def finished(run_dir, scene_hash):
-    """The summary of a finished ("ok") run of the scene with this hash in run_dir, else None."""
+def summary(run_dir):
+    """run_dir's summary.json, or None when it has none (or an unreadable one)."""
     try:
         with open(os.path.join(run_dir, "summary.json")) as f:
-            s = json.load(f)
+            return json.load(f)
     except (OSError, ValueError):
         return None
-    return s if s.get("status") == "ok" and s.get("scene_hash") == scene_hash else None
+
+
+def finished(run_dir, scene_hash):
+    """The summary of a finished ("ok") run of the scene with this hash in run_dir, else None."""
+    s = summary(run_dir)
+    return s if s and s.get("status") == "ok" and s.get("scene_hash") == scene_hash else None

@@ -237,8 +237,8 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
     stop["precision_reached"] = s.stop.precision_reached;
     stop["tolerance"] = rule.tolerance;
     for (const std::string& name : rule.series) {
-      const coupling::StopCheck c = coupling::check_known(s.series.named(name), time_.coupling_interval(),
-                                                          stop_rule(scene_));
+      const coupling::StopCheck c = coupling::describe_known(s.series.named(name), time_.coupling_interval(),
+                                                             stop_rule(scene_));
       const coupling::MeanEstimate& e = c.estimate;
       stop["series"][name] = {{"known", c.known},
                               {"mean", e.mean},

@@ -70,7 +70,11 @@ std::size_t transient_end(std::span<const double> x) {
   return best * kMserBatch;
 }
 
-MeanEstimate estimate_mean(std::span<const double> x, double dt) {
+namespace {
+
+/// The mean of `x` with the batch-means standard error alone (the cheap half of
+/// estimate_mean: O(n)); `acf`: also the autocorrelation estimate (O(n M)), the larger kept.
+MeanEstimate estimate(std::span<const double> x, double dt, bool acf) {
   MeanEstimate e;
   e.samples = x.size();
   if (x.empty()) return e;
@@ -94,7 +98,7 @@ MeanEstimate estimate_mean(std::span<const double> x, double dt) {
   // Batches of sqrt(n) samples shorter than the correlation (a slugging bed's period) make
   // batch means read low; the autocorrelation estimate does not, but scatters more. The
   // larger of the two is the one trusted.
-  const double g_acf = 2.0 * integrated_autocorrelation(x, e.mean, var);
+  const double g_acf = acf ? 2.0 * integrated_autocorrelation(x, e.mean, var) : 1.0;
   const double acf_se = std::sqrt(var * g_acf / static_cast<double>(x.size()));
   e.standard_error = std::max(batch_se, acf_se);
   e.inefficiency = var > 0.0 ? std::max({1.0, static_cast<double>(m) * bvar_sample / var, g_acf}) : 1.0;
@@ -103,13 +107,19 @@ MeanEstimate estimate_mean(std::span<const double> x, double dt) {
   return e;
 }
 
+}  // namespace
+
+MeanEstimate estimate_mean(std::span<const double> x, double dt) { return estimate(x, dt, true); }
+
 StopCheck check_known(std::span<const double> x, double dt, const StopRule& rule) {
   StopCheck c;
   if (x.empty()) return c;
   const std::size_t start = transient_end(x);
   c.transient_end_time = static_cast<double>(start) * dt;
   const std::span<const double> kept = x.subspan(start);
-  c.estimate = estimate_mean(kept, dt);
+  // Batch means first: the full estimate's error is never smaller, so it is needed only
+  // where batch means alone would call the series known (or below, to report it).
+  c.estimate = estimate(kept, dt, false);
   const double t = static_cast<double>(x.size() - 1) * dt;  // of the last sample
   if (t < rule.min_time || kept.size() < 20) return c;
   const double scale = rule.tolerance * std::fabs(c.estimate.mean);
@@ -137,9 +147,18 @@ StopCheck check_known(std::span<const double> x, double dt, const StopRule& rule
   // Batch means need batches enough for their spread to mean something: at least
   // kMinBatches (n >= kMinBatches^2 samples), so a lucky early stretch does not stop a run.
   if (kept.size() >= kMinBatches * kMinBatches && c.estimate.standard_error < scale) {
-    c.known = true;
-    c.why = "precision";
+    c.estimate = estimate_mean(kept, dt);
+    if (c.estimate.standard_error < scale) {
+      c.known = true;
+      c.why = "precision";
+    }
   }
+  return c;
+}
+
+StopCheck describe_known(std::span<const double> x, double dt, const StopRule& rule) {
+  StopCheck c = check_known(x, dt, rule);
+  c.estimate = estimate_mean(x.subspan(transient_end(x)), dt);
   return c;
 }
 

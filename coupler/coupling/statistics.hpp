@@ -67,6 +67,11 @@ struct StopCheck {
 ///    stops (a bed that still creeps or slugs is not steady); or
 ///  - precise: with at least 400 samples after the transient (20 batches), its standard
 ///    error is below tolerance |mean|.
+/// Called every coupling step, so its estimate is batch means alone (O(n)) unless the
+/// precision test needs the full one; describe_known() reports the full estimate.
 StopCheck check_known(std::span<const double> x, double dt, const StopRule& rule);
+
+/// check_known() with the full estimate of the samples after the transient (for the summary).
+StopCheck describe_known(std::span<const double> x, double dt, const StopRule& rule);
 
 }  // namespace cgc::coupling
