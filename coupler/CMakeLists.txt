@@ -19,12 +19,14 @@ target_link_libraries(coupler_core PUBLIC cgc_core Eigen3::Eigen OpenMP::OpenMP_
 # recorder, and the orchestrator's run loop. Tests link it.
 find_package(nlohmann_json 3.10 REQUIRED)
 add_library(coupler_app STATIC
+  app/checkpoint.cpp
   app/gas_hold.cpp
   app/interphase.cpp
   app/link_messages.cpp
   app/links.cpp
   app/orchestrator.cpp
   app/recorder.cpp
+  app/run_dir.cpp
   app/scene.cpp
   app/scheme.cpp)
 target_include_directories(coupler_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,11 +1,18 @@
 // coupler: reads a scene, waits for dem_service (and fluid_service) to connect, runs the
 // coupling loop and writes run.h5 and summary.json. scripts/run starts all three.
-#include <sys/stat.h>
+#include <pthread.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <iostream>
+#include <optional>
+#include <thread>
 
+#include "app/checkpoint.hpp"
 #include "app/orchestrator.hpp"
+#include "app/run_dir.hpp"
 #include "app/scene.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -15,20 +22,25 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: coupler SCENE.yaml [--out DIR] [--set key=value ...] [--endpoint ENDPOINT]\n"
-    "                          [--log-level L] [--check]\n"
+    "                          [--overwrite | --resume] [--log-level L] [--check]\n"
     "       coupler --describe\n"
-    "  --out DIR        where run.h5 and summary.json go (default: runs/<scene name>)\n"
+    "  --out DIR        where run.h5 and summary.json go (default: runs/<scene name>); a directory\n"
+    "                   holding a run is refused unless --overwrite or --resume\n"
+    "  --overwrite      replace the run in DIR\n"
+    "  --resume         continue the run in DIR from its checkpoint.h5 (the same scene; run.duration,\n"
+    "                   the timeouts, run.checkpoint_interval and the thread counts may change)\n"
     "  --set key=value  overrides a scene key (validated like the file), e.g. --set run.duration=0.5\n"
     "  --endpoint E     where services connect: ipc://PATH or tcp://HOST:PORT\n"
     "                   (default: ipc://DIR/coupler.sock)\n"
-    "  --check          validate the scene, print the services it needs, its name and hash, exit\n"
+    "  --check          validate the scene (and, with --out, the run directory), print the services\n"
+    "                   it needs, its name and hash, exit\n"
     "                   (the DEM service chooses the time step when the run starts)\n"
     "  --describe       print the reference of every scene key (Markdown)\n";
 
 struct Options {
   std::string scene, out, endpoint;
   std::vector<std::string> sets;
-  bool check = false, describe = false;
+  bool check = false, describe = false, overwrite = false, resume = false;
   cgc::log::Level level = cgc::log::Level::kInfo;
 };
 
@@ -45,6 +57,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--endpoint") o.endpoint = value();
     else if (a == "--log-level") o.level = cgc::log::parse_level(value(), "--log-level");
     else if (a == "--check") o.check = true;
+    else if (a == "--overwrite") o.overwrite = true;
+    else if (a == "--resume") o.resume = true;
     else if (a == "--describe") o.describe = true;
     else if (a == "--help" || a == "-h") { std::cout << kUsage; std::exit(0); }
     else if (!a.empty() && a[0] == '-') throw cgc::InputError(a, "unknown option\n" + std::string(kUsage));
@@ -52,23 +66,48 @@ Options parse(int argc, char** argv) {
     else throw cgc::InputError(a, "a second scene file; give one");
   }
   if (o.scene.empty() && !o.describe) throw cgc::InputError("SCENE", std::string("missing\n") + kUsage);
+  if (o.overwrite && o.resume) throw cgc::InputError("--resume", "give --overwrite or --resume, not both");
   return o;
 }
 
-void make_dirs(const std::string& path) {
-  std::string partial;
-  for (std::size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == '/') {
-      if (!partial.empty() && mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST)
-        throw cgc::InputError("--out", "cannot create directory '" + partial + "': " + std::strerror(errno));
+/// SIGINT and SIGTERM go to one thread, which asks the run to stop after its coupling step
+/// with a checkpoint (request_stop); a second one stops at once. No other thread is ever
+/// interrupted by them (the mask is set before any thread starts, ZeroMQ's included).
+void handle_stop_signals() {
+  std::signal(SIGINT, SIG_DFL);  // scripts/run starts the coupler in the background, where
+  std::signal(SIGTERM, SIG_DFL);  // SIGINT is ignored: sigwait needs it delivered
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point first{};
+    for (int count = 0;; ++count) {
+      int sig = 0;
+      if (sigwait(&set, &sig) != 0) return;
+      // Ctrl-C reaches scripts/run and the coupler together, and scripts/run passes it on:
+      // what comes within 2 s of the first is the same request.
+      if (count > 0 && Clock::now() - first < std::chrono::seconds(2)) {
+        --count;
+        continue;
+      }
+      if (count > 0) {
+        cgc::log::error(strsignal(sig), " again: stopping at once, without a checkpoint");
+        std::_Exit(cgc::kExitInterrupted);
+      }
+      first = Clock::now();
+      cgc::log::warn(strsignal(sig), ": the run stops after this coupling step, with a checkpoint (again: at once)");
+      cgc::coupler::request_stop(sig);
     }
-    if (i < path.size()) partial += path[i];
-  }
+  }).detach();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  handle_stop_signals();
   cgc::log::init("coupler");
   cgc::plumbing::keep_large_blocks_in_heap();
   try {
@@ -83,7 +122,14 @@ int main(int argc, char** argv) {
       return cgc::kExitOk;
     }
     cgc::coupler::Scene scene = cgc::coupler::load_scene(o.scene, o.sets);
+    const cgc::coupler::RunDirMode mode = o.resume      ? cgc::coupler::RunDirMode::kResume
+                                          : o.overwrite ? cgc::coupler::RunDirMode::kOverwrite
+                                                        : cgc::coupler::RunDirMode::kNew;
     if (o.check) {
+      if (!o.out.empty()) {
+        cgc::coupler::RunDirectory dir(o.out, mode, /*check_only=*/true);
+        if (o.resume) (void)cgc::coupler::read_checkpoint(o.out, scene);
+      }
       std::cout << "services: dem" << (scene.needs_fluid() ? " fluid" : "") << "\n"
                 << "particles: " << scene.particles.size() << "\n"
                 << "name: " << scene.name << "\n"
@@ -91,13 +137,15 @@ int main(int argc, char** argv) {
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;
-    make_dirs(out);
+    const cgc::coupler::RunDirectory dir(out, mode);
+    std::optional<cgc::coupler::Checkpoint> resume;
+    if (o.resume) resume = cgc::coupler::read_checkpoint(out, scene);
     std::string endpoint = o.endpoint;
     if (endpoint.empty()) {
       endpoint = "ipc://" + out + "/coupler.sock";
       if (endpoint.size() > 100) endpoint = "ipc:///tmp/cgcosim-" + std::to_string(getpid()) + ".sock";
     }
-    cgc::coupler::Orchestrator run(std::move(scene), out, endpoint);
+    cgc::coupler::Orchestrator run(std::move(scene), out, endpoint, std::move(resume));
     return run.run();
   } catch (const cgc::InputError& e) {
     cgc::log::error(e.what());

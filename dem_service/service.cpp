@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include "core/bytes.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "dem/bed.hpp"
@@ -118,6 +119,35 @@ void DemService::accept(const Envelope& data) {
 void DemService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
   solver_->advance(request.until_tick() - from);
   fill_state(answer, false, request.with_angular_velocity(), true);
+}
+
+std::string DemService::checkpoint() const {
+  ByteWriter o;
+  o.put(solver_->save());
+  o.put(sent_revision_);
+  for (const auto* a : {&position_, &velocity_, &force_, &gas_velocity_}) o.put(*a);
+  o.put(radius_);
+  o.put(beta_);
+  return o.take();
+}
+
+void DemService::restore(std::string_view image, plumbing::Reply& answer) {
+  ByteReader in(image, "the dem_service checkpoint");
+  std::string solver;
+  in.get(solver);
+  solver_->restore(solver);
+  in.get(sent_revision_);
+  const std::size_t n = solver_->size();
+  for (auto* a : {&position_, &velocity_}) in.get(*a, n, "particles");
+  in.get(force_);
+  in.get(gas_velocity_);
+  in.get(radius_, n, "radii");
+  in.get(beta_);
+  in.finish();
+  if (!(force_.empty() || force_.size() == n) || !(beta_.empty() || beta_.size() == n) ||
+      gas_velocity_.size() != beta_.size())
+    throw RunError("the dem_service checkpoint holds forces of another size");
+  fill_state(answer, false, false, false);
 }
 
 void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity,

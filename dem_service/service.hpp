@@ -17,6 +17,11 @@ class DemService final : public plumbing::ServiceHandler {
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
   void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
+  std::string checkpoint_format() const override { return "dem_service 1"; }
+  /// The solver's image (dem::Solver::save) and what this adapter keeps between messages:
+  /// the particles as the coupler knows them (for partial answers) and the last forces.
+  std::string checkpoint() const override;
+  void restore(std::string_view image, plumbing::Reply& answer) override;
 
  private:
   /// The State answer; `may_be_partial`: it may carry the changed particles only (State.partial).

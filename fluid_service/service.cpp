@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "core/bytes.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "plumbing/arrays.hpp"
@@ -83,6 +84,23 @@ void FluidService::advance(Tick from, const wire::Advance& request, plumbing::Re
   const double t = static_cast<double>(from) * tick_seconds_;
   const double dt = static_cast<double>(until - from) * tick_seconds_;
   last_ = model_->advance(t, dt, exchange_);
+  fill_fields(answer);
+}
+
+std::string FluidService::checkpoint() const {
+  ByteWriter o;
+  o.put(model_->checkpoint());
+  o.put(last_);
+  return o.take();
+}
+
+void FluidService::restore(std::string_view image, plumbing::Reply& answer) {
+  ByteReader in(image, "the fluid_service checkpoint");
+  std::vector<double> state;
+  in.get(state);
+  in.get(last_);
+  in.finish();
+  model_->restore(state);
   fill_fields(answer);
 }
 

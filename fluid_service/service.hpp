@@ -15,6 +15,10 @@ class FluidService final : public plumbing::ServiceHandler {
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
   void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
+  std::string checkpoint_format() const override { return "fluid_service 1"; }
+  /// The model's state (fluid::Model::checkpoint) and the report of its last step.
+  std::string checkpoint() const override;
+  void restore(std::string_view image, plumbing::Reply& answer) override;
 
  private:
   void fill_fields(plumbing::Reply& answer) const;

@@ -49,3 +49,15 @@ def finished(run_dir, scene_hash):
     """The summary of a finished ("ok") run of the scene with this hash in run_dir, else None."""
     s = summary(run_dir)
     return s if s and s.get("status") == "ok" and s.get("scene_hash") == scene_hash else None
+
+
+def start_args(run_dir, scene_hash):
+    """How scripts/run takes up run_dir for the scene with this hash, which has not finished
+    there: ["--resume"] when it holds a checkpoint of a run of the same scene that was
+    interrupted or killed (its summary says "interrupted" or still "running"), so that the
+    run goes on from it; else ["--overwrite"] (replacing whatever run is there)."""
+    s = summary(run_dir)
+    if (s and s.get("scene_hash") == scene_hash and s.get("status") in ("interrupted", "running")
+            and os.path.exists(os.path.join(run_dir, "checkpoint.h5"))):
+        return ["--resume"]
+    return ["--overwrite"]

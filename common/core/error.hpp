@@ -7,7 +7,9 @@
 namespace cgc {
 
 /// Exit codes of every cgcosim executable.
-enum ExitCode : int { kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2 };
+/// kExitInterrupted: stopped by SIGINT or SIGTERM, after writing a checkpoint (128 + SIGINT,
+/// the shell's convention).
+enum ExitCode : int { kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2, kExitInterrupted = 130 };
 
 /// Bad input: a scene field out of range, a wrong type, an unknown key. Exit code 2.
 class InputError : public std::runtime_error {

@@ -1,17 +1,51 @@
 #include "plumbing/h5.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include "core/error.hpp"
 
 namespace cgc::plumbing {
 namespace {
 
+// HDF5 keeps no state to clean up at exit: a file left open after a write error (a full
+// disk) is not flushed again by the library's atexit handler, which crashed there; what is
+// on disk is the file as of its last successful flush.
+const bool kNoAtexit = (H5dont_atexit(), true);
+
+/// The innermost message of HDF5's error stack (the system's reason, e.g. "No space left
+/// on device"), or "".
+std::string h5_reason() {
+  std::string reason;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        if (e->desc != nullptr && e->desc[0] != '\0') *static_cast<std::string*>(data) = e->desc;
+        return 0;
+      },
+      &reason);
+  // A failed system call's description names the call's every argument; keep its message.
+  const std::string tag = "error message = '";
+  if (const auto at = reason.find(tag); at != std::string::npos) {
+    const auto from = at + tag.size();
+    reason = reason.substr(from, reason.find('\'', from) - from);
+  }
+  return reason;
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw RunError("HDF5: cannot " + what);
+  if (status < 0) {
+    const std::string why = h5_reason();
+    throw RunError("HDF5: cannot " + what + (why.empty() ? "" : " (" + why + ")"));
+  }
 }
 hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw RunError("HDF5: cannot " + what);
+  if (id < 0) check(-1, what);
   return id;
 }
 
@@ -74,18 +108,88 @@ void double_attribute(hid_t obj, const std::string& name, double value) {
 
 std::string frame_group(std::size_t index) { return "/frames/" + std::to_string(index); }
 
-RunFile::RunFile(const std::string& path) {
+RunFile::RunFile(const std::string& path) : path_(path) {
+  (void)kNoAtexit;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw RunError("cannot create " + path);
 }
 
+RunFile::RunFile(const std::string& path, Continue at) : path_(path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0) throw RunError("cannot open " + path + " to continue it (missing or damaged)");
+  // Every series (datasets under /series, at any depth) back to `at.rows`.
+  std::vector<std::string> names;
+  if (H5Lexists(file_, "/series", H5P_DEFAULT) > 0) {
+    hid_t g = check_id(H5Gopen2(file_, "/series", H5P_DEFAULT), "open /series of " + path);
+    auto visit = [](hid_t group, const char* name, const H5L_info_t*, void* data) -> herr_t {
+      H5O_info_t info;
+      if (H5Oget_info_by_name(group, name, &info, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET)
+        static_cast<std::vector<std::string>*>(data)->push_back(name);
+      return 0;
+    };
+    H5Lvisit(g, H5_INDEX_NAME, H5_ITER_INC, visit, &names);
+    H5Gclose(g);
+  }
+  for (const std::string& name : names) {
+    const std::string where = "/series/" + name;
+    hid_t ds = check_id(H5Dopen2(file_, where.c_str(), H5P_DEFAULT), "open " + where + " of " + path);
+    hid_t space = H5Dget_space(ds);
+    hsize_t dims[2] = {0, 1};
+    const int rank = H5Sget_simple_extent_ndims(space);
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    H5Sclose(space);
+    if (dims[0] < at.rows) {
+      H5Dclose(ds);
+      throw RunError(path + ": the series " + name + " holds " + std::to_string(dims[0]) +
+                     " rows, fewer than the checkpoint's " + std::to_string(at.rows));
+    }
+    dims[0] = at.rows;
+    check(H5Dset_extent(ds, dims), "cut back " + where + " of " + path);
+    H5Dclose(ds);
+    Series& s = series_[name];
+    s.width = rank == 2 ? dims[1] : 1;
+    s.rows_on_disk = at.rows;
+  }
+  for (std::size_t k = 0; k < at.frames; ++k)
+    if (H5Lexists(file_, frame_group(k).c_str(), H5P_DEFAULT) <= 0)
+      throw RunError(path + " has no frame " + std::to_string(k) + " of the checkpoint's " + std::to_string(at.frames));
+  frames_ = at.frames;
+  remove_frames_from(at.frames);
+}
+
+void RunFile::remove_frames_from(std::size_t index) {
+  for (std::size_t k = index; H5Lexists(file_, frame_group(k).c_str(), H5P_DEFAULT) > 0; ++k)
+    check(H5Ldelete(file_, frame_group(k).c_str(), H5P_DEFAULT), "remove " + frame_group(k));
+  frames_ = std::min(frames_, index);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush the run file");
+}
+
+std::size_t RunFile::rows(const std::string& name) const {
+  const auto it = series_.find(name);
+  return it == series_.end() ? 0 : it->second.rows_on_disk + it->second.pending.size() / it->second.width;
+}
+
 RunFile::~RunFile() {
+  if (broken_) return;  // left as on disk after its last flush (see kNoAtexit)
   try {
     flush();
   } catch (...) {
+    return;
   }
   if (file_ >= 0) H5Fclose(file_);
+}
+
+template <typename F>
+void RunFile::guarded(F&& write) {
+  if (broken_) throw RunError(path_ + " can no longer be written (an earlier write failed)");
+  try {
+    write();
+  } catch (const RunError& e) {
+    broken_ = true;
+    throw RunError(std::string(e.what()) + " in " + path_);
+  }
 }
 
 void RunFile::set_attribute(const std::string& name, const std::string& value) {
@@ -101,7 +205,11 @@ void RunFile::append(const std::string& name, const double* values, std::size_t 
 }
 
 void RunFile::flush() {
-  if (file_ < 0) return;
+  if (file_ < 0 || broken_) return;
+  guarded([&] { write_pending(); });
+}
+
+void RunFile::write_pending() {
   for (auto& [name, s] : series_) {
     if (s.pending.empty()) continue;
     const std::string path = "/series/" + name;
@@ -143,11 +251,17 @@ void RunFile::flush() {
 }
 
 void RunFile::write(const std::string& path, const double* data, const std::vector<std::uint64_t>& dims) {
-  write_dataset(file_, path, data, std::vector<hsize_t>(dims.begin(), dims.end()));
+  guarded([&] { write_dataset(file_, path, data, std::vector<hsize_t>(dims.begin(), dims.end())); });
 }
 
 void RunFile::write_frame(std::size_t index, double time, const FrameParticles& p,
                           const FrameFields* f) {
+  guarded([&] { write_frame_data(index, time, p, f); });
+  ++frames_;
+  flush();
+}
+
+void RunFile::write_frame_data(std::size_t index, double time, const FrameParticles& p, const FrameFields* f) {
   const std::string base = frame_group(index);
   const hsize_t n = p.radius.size();
   write_dataset(file_, base + "/particles/position", &p.position.data()->x, {n, 3});
@@ -162,8 +276,114 @@ void RunFile::write_frame(std::size_t index, double time, const FrameParticles& 
   hid_t g = open_groups(file_, base);
   double_attribute(g, "time", time);
   H5Gclose(g);
-  ++frames_;
-  flush();
+}
+
+namespace {
+
+[[noreturn]] void system_error(const std::string& what, const std::string& path, int err) {
+  throw RunError("cannot " + what + " '" + path + "': " + std::strerror(err));
+}
+
+void fsync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) system_error("open", path, errno);
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    system_error("fsync", path, err);
+  }
+  ::close(fd);
+}
+
+void bytes_dataset(hid_t file, const std::string& path, const std::string& bytes) {
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  const hsize_t n = bytes.size();
+  hid_t space = H5Screate_simple(1, &n, nullptr);
+  hid_t ds = H5Dcreate2(file, path.c_str(), H5T_NATIVE_UINT8, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  H5Sclose(space);
+  check_id(ds, "create " + path);
+  const herr_t st = n ? H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) : 0;
+  H5Dclose(ds);
+  check(st, "write " + path);
+}
+
+}  // namespace
+
+void write_checkpoint_file(const std::string& path, const CheckpointFile& c) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp";
+  hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) system_error("create", tmp, errno ? errno : EIO);
+  try {
+    for (const auto& [name, value] : c.text) string_attribute(file, name, value);
+    for (const auto& [name, bytes] : c.images) bytes_dataset(file, "/images/" + name, bytes);
+    for (const auto& [name, array] : c.arrays)
+      write_dataset(file, name, array.first.data(), std::vector<hsize_t>(array.second.begin(), array.second.end()));
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush " + tmp);
+  } catch (const std::exception& e) {
+    H5Fclose(file);
+    std::remove(tmp.c_str());
+    throw RunError(std::string(e.what()) + " (writing the checkpoint " + tmp + ")");
+  }
+  if (H5Fclose(file) < 0) {
+    std::remove(tmp.c_str());
+    throw RunError("HDF5: cannot close the checkpoint " + tmp + " (disk full?)");
+  }
+  fsync_path(tmp, false);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) system_error("rename the checkpoint onto", path, errno);
+  const auto slash = path.rfind('/');
+  fsync_path(slash == std::string::npos ? "." : path.substr(0, slash + 1), true);
+}
+
+CheckpointFile read_checkpoint_file(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw RunError("cannot open the checkpoint '" + path + "' (missing or damaged)");
+  CheckpointFile c;
+  struct Lists {
+    std::vector<std::string> attributes, images;
+  } lists;
+  H5Aiterate2(
+      file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
+        static_cast<Lists*>(data)->attributes.push_back(name);
+        return 0;
+      },
+      &lists);
+  if (H5Lexists(file, "/images", H5P_DEFAULT) > 0) {
+    hid_t g = H5Gopen2(file, "/images", H5P_DEFAULT);
+    H5Literate(
+        g, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+        [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+          static_cast<Lists*>(data)->images.push_back(name);
+          return 0;
+        },
+        &lists);
+    H5Gclose(g);
+  }
+  H5Fclose(file);
+  for (const std::string& a : lists.attributes) c.text[a] = read_attribute(path, a);
+  file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw RunError("cannot open the checkpoint '" + path + "'");
+  for (const std::string& name : lists.images) {
+    const std::string where = "/images/" + name;
+    hid_t ds = H5Dopen2(file, where.c_str(), H5P_DEFAULT);
+    hid_t space = H5Dget_space(ds);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    std::string bytes(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
+    const herr_t st = n > 0 ? H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) : 0;
+    H5Sclose(space);
+    H5Dclose(ds);
+    if (ds < 0 || n < 0 || st < 0) {
+      H5Fclose(file);
+      throw RunError("cannot read " + where + " of the checkpoint '" + path + "'");
+    }
+    c.images[name] = std::move(bytes);
+  }
+  H5Fclose(file);
+  return c;
 }
 
 Dataset read_dataset(const std::string& path, const std::string& name, const std::string& field) {

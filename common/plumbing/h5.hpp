@@ -34,6 +34,15 @@ class RunFile {
  public:
   /// Creates (or truncates) the file at `path`.
   explicit RunFile(const std::string& path);
+  /// Where a resumed run takes up a run file: its first `rows` series rows and `frames`
+  /// frames are kept, anything written after them (by the run that was stopped) removed.
+  struct Continue {
+    std::size_t rows = 0;
+    std::size_t frames = 0;
+  };
+  /// Opens the existing file at `path` and cuts it back to `at`; throws RunError when it
+  /// cannot be opened or holds less than `at`.
+  RunFile(const std::string& path, Continue at);
   ~RunFile();
   RunFile(const RunFile&) = delete;
   RunFile& operator=(const RunFile&) = delete;
@@ -58,6 +67,13 @@ class RunFile {
   void flush();
 
   std::size_t frames_written() const { return frames_; }
+  /// Leaves the file as it is on disk: nothing is written, flushed or closed again (when the
+  /// disk is full, a write could leave it unreadable).
+  void abandon() { broken_ = true; }
+  /// Removes the frames from `index` on (a resumed run's end frame of the run before it).
+  void remove_frames_from(std::size_t index);
+  /// Rows of the series `name` on disk and pending.
+  std::size_t rows(const std::string& name) const;
 
  private:
   struct Series {
@@ -65,10 +81,36 @@ class RunFile {
     std::size_t rows_on_disk = 0;
     std::vector<double> pending;
   };
+  /// Runs a write; on a failure the file is left as it was after its last flush (broken_:
+  /// no write, flush or close touches it again) and the error names it.
+  template <typename F>
+  void guarded(F&& write);
+  void write_pending();
+  void write_frame_data(std::size_t index, double time, const FrameParticles& particles,
+                        const FrameFields* fields);
+  std::string path_;
   std::int64_t file_ = -1;
+  bool broken_ = false;
   std::map<std::string, Series> series_;
   std::size_t frames_ = 0;
 };
+
+/// A checkpoint file (checkpoint.h5): text attributes, opaque byte images (each a uint8
+/// dataset under /images), and plain arrays for people to read (not needed to resume).
+struct CheckpointFile {
+  std::map<std::string, std::string> text;
+  std::map<std::string, std::string> images;
+  std::map<std::string, std::pair<std::vector<double>, std::vector<std::uint64_t>>> arrays;
+};
+
+/// Writes `file` at `path` atomically: into `path`.tmp, fsync'ed, then renamed over `path`
+/// (and the directory fsync'ed), so that `path` is always a whole checkpoint, the new one
+/// or the one before. Throws RunError naming the file and the system's error.
+void write_checkpoint_file(const std::string& path, const CheckpointFile& file);
+
+/// Reads the attributes and images of a checkpoint file (not the arrays); throws RunError
+/// when it cannot be read.
+CheckpointFile read_checkpoint_file(const std::string& path);
 
 /// A dataset read back: values in C order and the shape.
 struct Dataset {

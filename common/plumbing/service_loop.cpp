@@ -75,6 +75,10 @@ void send_error(ServiceSocket& socket, wire::Role role, const std::string& messa
 
 }  // namespace
 
+void ServiceHandler::restore(std::string_view, Reply&) {
+  throw RunError(program() + " does not restore checkpoints");
+}
+
 int run_service(int argc, char** argv, ServiceHandler& handler) {
   const std::string role = role_name(handler.role());
   log::init(role);
@@ -118,6 +122,8 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     h->set_host(host);
     h->set_pid(getpid());
     for (const std::string& c : handler.capabilities()) h->add_capabilities(c);
+    const std::string format = handler.checkpoint_format();
+    if (!format.empty()) h->add_capabilities("checkpoint");
     socket->send(hello);
     log::info("connected to ", opt.endpoint, ", waiting for Setup");
 
@@ -170,11 +176,33 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
           answer(reply, tick);
           break;
         }
-        case Envelope::kCheckpoint:
-        case Envelope::kRestore:
-          send_error(*socket, handler.role(),
-                     body_name(e) + " is not supported by " + handler.program());
+        case Envelope::kCheckpoint: {
+          if (!set_up) throw RunError("Checkpoint before Setup");
+          if (format.empty()) throw RunError("Checkpoint, but " + handler.program() + " offers no checkpoints");
+          if (e.sim_tick() != tick)
+            throw RunError("Checkpoint at tick " + std::to_string(e.sim_tick()) + ", but this service is at tick " +
+                           std::to_string(tick));
+          Envelope reply;
+          reply.set_sim_tick(tick);
+          reply.mutable_checkpoint_state()->set_format(format);
+          reply.mutable_checkpoint_state()->set_state(handler.checkpoint());
+          socket->send(reply);
+          log::info("checkpoint at tick ", tick, " (", reply.checkpoint_state().state().size(), " bytes)");
           break;
+        }
+        case Envelope::kRestore: {
+          if (!set_up || tick != 0) throw RunError("Restore must follow Setup, before any Advance");
+          if (e.restore().format() != format)
+            throw RunError("a checkpoint of layout '" + e.restore().format() + "', but " + handler.program() +
+                           " reads '" + format + "'");
+          if (e.sim_tick() < 0) throw RunError("Restore at a negative tick");
+          Reply reply;
+          timed([&] { handler.restore(e.restore().state(), reply); });
+          tick = e.sim_tick();
+          log::info("restored the checkpoint at tick ", tick);
+          answer(reply, tick);
+          break;
+        }
         case Envelope::kShutdown:
           log::info("shutdown at tick ", tick, " (", e.shutdown().reason(), ")");
           return kExitOk;

@@ -4,6 +4,7 @@
 // three calls; its main() is then a few lines. Errors in the handler are reported to the
 // coupler as an Error message and end the service with exit code 1.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/ticks.hpp"
@@ -34,6 +35,15 @@ class ServiceHandler {
   virtual void accept(const Envelope& data) = 0;
   /// Advances from tick `from` to `request.until_tick()` and fills the answer.
   virtual void advance(Tick from, const cgcosim::wire::Advance& request, Reply& answer) = 0;
+
+  /// Checkpoints (announced as the capability "checkpoint" when this returns a name): the
+  /// name of the layout of checkpoint()'s image, e.g. "dem_service 1"; empty: none.
+  virtual std::string checkpoint_format() const { return {}; }
+  /// Everything the next advance depends on, between two advances (after setup()).
+  virtual std::string checkpoint() const { return {}; }
+  /// After setup() with the Setup of the run that wrote `image`: continues from it and fills
+  /// the answer (a full State or Fields). Throws RunError on an image that does not fit.
+  virtual void restore(std::string_view image, Reply& answer);
 };
 
 /// Parses the service command line (`--connect ENDPOINT [--log-level L]

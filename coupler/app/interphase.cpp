@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/bytes.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/forces.hpp"
 #include "coupling/mapping.hpp"
@@ -112,6 +113,25 @@ ForcesOut Interphase::held_forces(CouplerState& state) {
 
 std::span<const Vec3> Interphase::last_force() const {
   return force_model_->last_forces().total;
+}
+
+std::string Interphase::save() const {
+  ByteWriter out;
+  out.put(cells_ != nullptr);
+  out.put(reused_floor_hits_);
+  mapper_->save(out);
+  force_model_->save(out);
+  return out.take();
+}
+
+void Interphase::restore(std::string_view image) {
+  ByteReader in(image, "the coupler's mapping checkpoint");
+  const bool mapped = in.get<bool>();
+  in.get(reused_floor_hits_);
+  mapper_->load(in);
+  force_model_->load(in);
+  in.finish();
+  cells_ = mapped ? &mapper_->last() : nullptr;
 }
 
 std::size_t Interphase::floor_hits() const {

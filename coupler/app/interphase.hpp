@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/scene.hpp"
@@ -59,6 +60,12 @@ class Interphase {
   const std::string& porosity_scheme() const { return scheme_; }
   /// Cells where the porosity floor acted, over the run.
   std::size_t floor_hits() const;
+
+  /// Checkpoints: the last mapping and forces, which the next step continues (a partial
+  /// re-mapping, the forces kept while the gas is held).
+  std::string save() const;
+  /// Restores save()'s image into an Interphase built from the same scene and grid.
+  void restore(std::string_view image);
 
  private:
   bool linearised_ = false;

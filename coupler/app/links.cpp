@@ -30,6 +30,15 @@ std::vector<std::string> offered(const wire::Hello& hello, const std::string& pr
   return out;
 }
 
+const char* expected_name(Envelope::BodyCase body) {
+  switch (body) {
+    case Envelope::kState: return "State";
+    case Envelope::kFields: return "Fields";
+    case Envelope::kCheckpointState: return "CheckpointState";
+    default: return "an answer";
+  }
+}
+
 }  // namespace
 
 /// One service as the coupler knows it.
@@ -92,6 +101,27 @@ struct Links::Impl {
     throw ServiceFailure(describe(p) + " failed: " + e.message());
   }
 
+  void send_checkpoint(Peer& p, Tick at) {
+    Envelope e;
+    e.set_sim_tick(at);
+    e.mutable_checkpoint();
+    send(p, e);
+  }
+
+  ServiceImage await_image(Peer& p, Tick at) {
+    const Envelope& e = await(p, Envelope::kCheckpointState, at);
+    return {e.checkpoint_state().format(), e.checkpoint_state().state()};
+  }
+
+  void send_restore(Peer& p, Tick at, const ServiceImage& image) {
+    Envelope e;
+    e.set_sim_tick(at);
+    e.mutable_restore()->set_format(image.format);
+    e.mutable_restore()->set_state(image.state);
+    tick = at;
+    send(p, e);
+  }
+
   /// Waits for `p`'s answer of kind `body` stamped `at`, keeping the other service's
   /// answers that come first; the answer stays valid until the next await.
   const Envelope& await(Peer& p, Envelope::BodyCase body, Tick at) {
@@ -99,8 +129,7 @@ struct Links::Impl {
       if (e.body_case() != body || e.sim_tick() != at)
         throw ServiceFailure("unexpected " + plumbing::body_name(e) + " at tick " +
                              std::to_string(e.sim_tick()) + " from " + describe(p) + "; expected " +
-                             (body == Envelope::kState ? "State" : "Fields") + " at tick " +
-                             std::to_string(at));
+                             expected_name(body) + " at tick " + std::to_string(at));
       return e;
     };
     if (!p.early.empty()) {
@@ -207,6 +236,15 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
   if (m.fluid.needed) require(m.fluid, "model:", scene.fluid.model, "fluid.model");
 }
 
+bool Links::checkpoints() const {
+  for (const Peer* p : {&impl_->dem, &impl_->fluid}) {
+    if (!p->needed) continue;
+    const auto& c = p->hello.capabilities();
+    if (std::find(c.begin(), c.end(), "checkpoint") == c.end()) return false;
+  }
+  return true;
+}
+
 void Links::stop(Tick tick, const std::string& reason) {
   for (Peer* p : {&impl_->dem, &impl_->fluid}) {
     if (!p->connected) continue;
@@ -279,6 +317,17 @@ void DemLink::await_state(Tick tick, DemState& into) {
   m.dem.costs.compute_seconds += into.compute_seconds;
 }
 
+void DemLink::request_checkpoint(Tick tick) { links_.impl_->send_checkpoint(links_.impl_->dem, tick); }
+
+ServiceImage DemLink::await_checkpoint(Tick tick) { return links_.impl_->await_image(links_.impl_->dem, tick); }
+
+void DemLink::restore(Tick tick, const ServiceImage& image, DemState& into) {
+  Links::Impl& m = *links_.impl_;
+  m.send_restore(m.dem, tick, image);
+  const Envelope& e = m.await(m.dem, Envelope::kState, tick);
+  messages::take_state(e.state(), m.dem.count, false, m.describe(m.dem), into);
+}
+
 const LinkCosts& DemLink::costs() const {
   return links_.impl_->dem.costs;
 }
@@ -316,6 +365,19 @@ void FluidLink::await_fields(Tick tick, GasState& into) {
   const Envelope& e = m.await(m.fluid, Envelope::kFields, tick);
   messages::take_fields(e.fields(), m.fluid.count, m.describe(m.fluid), into);
   m.fluid.costs.compute_seconds += into.compute_seconds;
+}
+
+void FluidLink::request_checkpoint(Tick tick) { links_.impl_->send_checkpoint(links_.impl_->fluid, tick); }
+
+ServiceImage FluidLink::await_checkpoint(Tick tick) {
+  return links_.impl_->await_image(links_.impl_->fluid, tick);
+}
+
+void FluidLink::restore(Tick tick, const ServiceImage& image, GasState& into) {
+  Links::Impl& m = *links_.impl_;
+  m.send_restore(m.fluid, tick, image);
+  const Envelope& e = m.await(m.fluid, Envelope::kFields, tick);
+  messages::take_fields(e.fields(), m.fluid.count, m.describe(m.fluid), into);
 }
 
 const LinkCosts& FluidLink::costs() const {

@@ -36,6 +36,14 @@ class DemLink final : public DemPeer {
   void advance(Tick from, Tick until, bool with_angular_velocity) override;
   void await_state(Tick tick, DemState& into) override;
 
+  /// Checkpoints: asks for the DEM's image at `tick` (after its answer stamped `tick`) ...
+  void request_checkpoint(Tick tick);
+  /// ... and waits for it.
+  ServiceImage await_checkpoint(Tick tick);
+  /// After await_setup(): continues the DEM from `image` at `tick`; its answer (the whole
+  /// state at `tick`) goes into `into`.
+  void restore(Tick tick, const ServiceImage& image, DemState& into);
+
   const LinkCosts& costs() const;
 
  private:
@@ -54,6 +62,11 @@ class FluidLink final : public FluidPeer {
   void advance(Tick from, Tick until) override;
   void hold(Tick from, Tick until) override;
   void await_fields(Tick tick, GasState& into) override;
+
+  /// Checkpoints, as DemLink's.
+  void request_checkpoint(Tick tick);
+  ServiceImage await_checkpoint(Tick tick);
+  void restore(Tick tick, const ServiceImage& image, GasState& into);
 
   const LinkCosts& costs() const;
 
@@ -83,6 +96,9 @@ class Links {
 
   DemLink& dem() { return dem_; }
   FluidLink& fluid() { return fluid_; }
+
+  /// Whether every service of the run offered checkpoints in its Hello.
+  bool checkpoints() const;
 
   /// Sends Shutdown stamped `tick` to every connected service.
   void stop(Tick tick, const std::string& reason);

@@ -1,6 +1,10 @@
 #include "app/orchestrator.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
 
 #include "app/interphase.hpp"
 #include "app/links.hpp"
@@ -11,11 +15,26 @@
 #include "coupling/statistics.hpp"
 
 namespace cgc::coupler {
+namespace {
 
-Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint)
+std::atomic<int> stop_signal{0};
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+void request_stop(int signal) { stop_signal = signal; }
+
+Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::optional<Checkpoint> resume)
     : scene_(std::move(scene)),
       endpoint_(std::move(endpoint)),
-      recorder_(scene_, std::move(out_dir)) {}
+      recorder_(scene_, std::move(out_dir)),
+      resume_(std::move(resume)) {}
 
 Orchestrator::~Orchestrator() = default;
 
@@ -100,6 +119,66 @@ bool Orchestrator::answer_known() {
   return true;
 }
 
+void Orchestrator::restore() {
+  const Checkpoint& c = *resume_;
+  const Tick n = time_.ticks_per_coupling;
+  if (time_.dt != c.time_step || n != c.ticks_per_coupling)
+    throw InputError("--resume", "the DEM chose a step of " + std::to_string(time_.dt) + " s (" + std::to_string(n) +
+                                     " per coupling interval), the checkpoint's run " + std::to_string(c.time_step) +
+                                     " s (" + std::to_string(c.ticks_per_coupling) + ")");
+  if (c.tick % n != 0) throw InputError("--resume", "the checkpoint is not at a coupling step (damaged)");
+  if (c.tick >= end_tick_)
+    throw InputError("run.duration", "the checkpoint is at t = " + std::to_string(time_.seconds(c.tick)) +
+                                         " s, at or past the end of this run: give a longer run.duration to go on");
+  load_state(c.state, state_);
+  if (state_.tick != c.tick || state_.particles.position.size() != scene_.particles.size())
+    throw InputError("--resume", "the coupler's image does not fit the checkpoint (damaged)");
+  if (interphase_) interphase_->restore(c.interphase);
+  // Each service continues from its image; its answer must be the state the coupler holds.
+  DemState dem;
+  links_->dem().restore(c.tick, c.dem, dem);
+  if (!same_bits(dem.position, state_.particles.position) || !same_bits(dem.velocity, state_.particles.velocity))
+    throw ServiceFailure("dem_service restored particles other than those of the checkpoint");
+  if (interphase_) {
+    GasState gas;
+    links_->fluid().restore(c.tick, c.fluid, gas);
+    if (!same_bits(gas.velocity, state_.gas.velocity) || !same_bits(gas.pressure, state_.gas.pressure))
+      throw ServiceFailure("fluid_service restored gas fields other than those of the checkpoint");
+  }
+  // A run that ended at the checkpoint wrote a frame there; one that goes on writes frames on
+  // its grid only.
+  if (c.tick % ticks_per_frame_ != 0 && !c.frames.empty() && c.frames.back().time == time_.seconds(c.tick))
+    recorder_.drop_last_frame();
+  log::info("resumed from the checkpoint at t = ", time_.seconds(c.tick), " s (coupling step ",
+            state_.coupling_steps, ")");
+}
+
+void Orchestrator::write_checkpoint(RunReport& report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  links_->dem().request_checkpoint(state_.tick);
+  if (interphase_) links_->fluid().request_checkpoint(state_.tick);
+  Checkpoint c;
+  c.tick = state_.tick;
+  c.time_step = time_.dt;
+  c.ticks_per_coupling = time_.ticks_per_coupling;
+  c.scene_text = scene_.text;
+  c.scene_hash = scene_.hash;
+  c.resume_hash = scene_.resume_hash;
+  c.dem = links_->dem().await_checkpoint(state_.tick);
+  if (interphase_) c.fluid = links_->fluid().await_checkpoint(state_.tick);
+  c.state = save_state(state_);
+  if (interphase_) c.interphase = interphase_->save();
+  c.output = recorder_.flush_for_checkpoint();
+  c.frames = recorder_.frames();
+  const double bytes = static_cast<double>(c.state.size() + c.interphase.size() + c.dem.state.size() + c.fluid.state.size());
+  recorder_.check_room_for_checkpoint(bytes);  // the last checkpoint stays whole either way
+  coupler::write_checkpoint(recorder_.out_dir(), c, state_);
+  report.checkpoint_time = time_.seconds(state_.tick);
+  ++report.checkpoints;
+  log::info("checkpoint at t = ", report.checkpoint_time, " s: ", checkpoint_path(recorder_.out_dir()), " (",
+            bytes / 1e6, " MB, ", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), " s)");
+}
+
 void Orchestrator::account_gas() {
   CouplingStats& s = state_.stats;
   s.iterations_sum += state_.gas.iterations;
@@ -111,14 +190,31 @@ int Orchestrator::run() {
   int code = kExitOk;
   RunReport report;
   try {
-    recorder_.start();
+    if (resume_) {
+      recorder_.resume(resume_->output, resume_->frames);
+      report.resumed_from = static_cast<double>(resume_->tick) * resume_->time_step;
+    } else {
+      recorder_.start();
+    }
     links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout);
     log::info("listening on ", links_->endpoint());
     links_->handshake(scene_, scene_.run.connect_timeout);
+    const bool checkpoints = links_->checkpoints();
+    if (!checkpoints && (scene_.run.checkpoint_interval > 0.0 || resume_))
+      throw InputError(resume_ ? "--resume" : "run.checkpoint_interval",
+                       "a service of this run does not offer checkpoints (its Hello lacks \"checkpoint\")");
     set_up();
-    recorder_.record(state_, {});
-    recorder_.write_frame(state_);
+    if (resume_) {
+      restore();
+    } else {
+      recorder_.record(state_, {});
+      recorder_.write_frame(state_);
+    }
     const bool may_stop = scene_.run.settle_speed > 0.0 || scene_.run.stop_when.enabled;
+    const Tick n = time_.ticks_per_coupling;
+    const Tick ticks_per_checkpoint =
+        scene_.run.checkpoint_interval > 0.0 ? std::max<Tick>(n, (time_.ticks(scene_.run.checkpoint_interval) + n - 1) / n * n) : 0;
+    Tick checkpointed = resume_ ? state_.tick : -1;
     while (state_.tick < end_tick_) {
       const Tick next = state_.tick + time_.ticks_per_coupling;
       // The spins go to bed.h5: ask for them when this step may be the last.
@@ -136,13 +232,33 @@ int Orchestrator::run() {
       if (state_.tick % ticks_per_frame_ == 0 || state_.tick == end_tick_ || done) recorder_.write_frame(state_);
       recorder_.progress(state_, false);
       if (done) break;
+      if (const int sig = stop_signal.load(); sig != 0) {
+        log::warn(strsignal(sig), ": stopping at t = ", time_.seconds(state_.tick), " s",
+                  checkpoints ? ", with a checkpoint" : " (no checkpoint: a service does not offer them)");
+        report.status = "interrupted";
+        break;
+      }
+      if (ticks_per_checkpoint > 0 && state_.tick % ticks_per_checkpoint == 0 && state_.tick < end_tick_) {
+        write_checkpoint(report);
+        checkpointed = state_.tick;
+      }
     }
+    // The last state is kept too: when the run was interrupted (to go on later), and at the
+    // end of a run that writes checkpoints (to go on with a longer run.duration).
+    if (checkpoints && checkpointed != state_.tick && (report.status == "interrupted" || ticks_per_checkpoint > 0))
+      write_checkpoint(report);
+    if (report.status == "interrupted") {
+      recorder_.progress(state_, true);
+      links_->stop(state_.tick, "run interrupted");
+      code = kExitInterrupted;
+    } else {
     if (scene_.run.stop_when.enabled && !state_.stop.precision_reached)
       log::warn("run.stop_when: the tolerance ", scene_.run.stop_when.tolerance, " was not reached in ",
                 time_.seconds(state_.tick), " s (run.duration); summary.json gives the precision reached");
     recorder_.write_bed(state_);
     recorder_.progress(state_, true);
     links_->stop(state_.tick, "run complete");
+    }
   } catch (const InputError& e) {
     code = kExitBadInput;
     report.status = "bad_input";
@@ -152,7 +268,7 @@ int Orchestrator::run() {
     report.status = "failed";
     report.error = e.what();
   }
-  if (code != kExitOk) {
+  if (code != kExitOk && code != kExitInterrupted) {
     log::error(report.error);
     if (links_) links_->stop(state_.tick, "run stopped: " + report.error);
   }
@@ -174,6 +290,8 @@ int Orchestrator::run() {
   if (code == kExitOk)
     log::info("results in ", recorder_.out_dir(), "/run.h5 and ", recorder_.out_dir(),
               "/summary.json");
+  if (code == kExitInterrupted)
+    log::info("interrupted; ", report.checkpoints ? "continue with --resume " + recorder_.out_dir() : "no checkpoint was written");
   return code;
 }
 

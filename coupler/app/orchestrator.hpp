@@ -8,8 +8,10 @@
 //   recorder (recorder.hpp)     run.h5, bed.h5, summary.json, progress
 //   CouplerState (state.hpp)    everything a later step depends on
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "app/checkpoint.hpp"
 #include "app/recorder.hpp"
 #include "app/scene.hpp"
 #include "app/state.hpp"
@@ -21,10 +23,17 @@ class Links;
 class Interphase;
 class CouplingScheme;
 
+/// Asks the run to stop (from a signal's thread): after the coupling step under way it
+/// writes a checkpoint (when the services offer them), summary.json with the status
+/// "interrupted", and run() returns kExitInterrupted. `signal` names it in the log.
+void request_stop(int signal);
+
 class Orchestrator {
  public:
-  /// `out_dir` receives run.h5 and summary.json; `endpoint` is where services connect.
-  Orchestrator(Scene scene, std::string out_dir, std::string endpoint);
+  /// `out_dir` receives run.h5 and summary.json; `endpoint` is where services connect;
+  /// `resume`: the checkpoint (read_checkpoint) this run continues.
+  Orchestrator(Scene scene, std::string out_dir, std::string endpoint,
+               std::optional<Checkpoint> resume = std::nullopt);
   ~Orchestrator();
 
   /// Runs the scene to its end. Returns the exit code: 0 done, 1 failed, 2 bad input
@@ -39,6 +48,10 @@ class Orchestrator {
   bool answer_known();
   /// Takes the pressure-solve statistics of the fields just received.
   void account_gas();
+  /// After set_up(): the coupler's state and the services' from the checkpoint resume_.
+  void restore();
+  /// Writes checkpoint.h5 at state_.tick (counted in `report`).
+  void write_checkpoint(RunReport& report);
 
   Scene scene_;
   std::string endpoint_;
@@ -49,6 +62,7 @@ class Orchestrator {
   std::unique_ptr<Links> links_;
   std::unique_ptr<Interphase> interphase_;
   std::unique_ptr<CouplingScheme> scheme_;
+  std::optional<Checkpoint> resume_;
 };
 
 }  // namespace cgc::coupler

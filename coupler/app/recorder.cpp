@@ -1,7 +1,14 @@
 #include "app/recorder.hpp"
 
 #include <cmath>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -26,18 +33,40 @@ Json vec(const Vec3& v) {
 }
 
 /// Writes `text` to `path` atomically: a temporary file, then a rename, so that a killed
-/// run leaves the previous version whole.
-void write_text(const std::string& text, const std::string& path) {
+/// run leaves the previous version whole. With `in_place_if_full`, a disk too full for the
+/// temporary file is met by rewriting `path` in place within the space it already holds
+/// (summary.json is first written with room to spare, so that the last word of a run that
+/// filled its disk still fits).
+void write_text(const std::string& text, const std::string& path, bool in_place_if_full = false) {
   const std::string tmp = path + ".tmp";
+  std::string why;
   {
+    errno = 0;
     std::ofstream f(tmp);
-    if (!f) throw RunError("cannot write '" + tmp + "'");
-    f << text;
-    if (!f) throw RunError("cannot write '" + tmp + "'");
+    if (f) {
+      f << text;
+      f.close();  // the write reaches the file system here (or fails: a full disk)
+    }
+    if (f && std::rename(tmp.c_str(), path.c_str()) == 0) return;
+    why = std::strerror(errno);
+    std::remove(tmp.c_str());
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw RunError("cannot rename '" + tmp + "' to '" + path + "'");
+  if (in_place_if_full) {
+    const int fd = ::open(path.c_str(), O_WRONLY);
+    struct stat st;
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && static_cast<std::size_t>(st.st_size) >= text.size() &&
+        ::pwrite(fd, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size()) &&
+        ::ftruncate(fd, static_cast<off_t>(text.size())) == 0) {
+      ::close(fd);
+      return;
+    }
+    if (fd >= 0) ::close(fd);
+  }
+  throw RunError("cannot write '" + tmp + "': " + why);
 }
+
+/// The room summary.json keeps from its first version on (see write_text) [bytes].
+constexpr std::size_t kSummaryRoom = 16 * 1024;
 
 }  // namespace
 
@@ -51,9 +80,49 @@ Recorder::~Recorder() = default;
 
 void Recorder::start() {
   start_ = last_progress_ = Clock::now();
+  write_running();
   run_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5");
   run_->set_attribute("scene", scene_.text);
   run_->set_attribute("scene_hash", scene_.hash);
+  run_->flush();  // a readable file from the start, whatever fails later
+}
+
+void Recorder::resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames) {
+  start_ = last_progress_ = Clock::now();
+  write_running();
+  run_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5", at);
+  run_->set_attribute("scene", scene_.text);  // the resumed run's (run.duration may differ)
+  run_->set_attribute("scene_hash", scene_.hash);
+  frames_ = frames;
+  write_index();
+}
+
+void Recorder::drop_last_frame() {
+  if (frames_.empty()) return;
+  frames_.pop_back();
+  run_->remove_frames_from(frames_.size());
+  write_index();
+}
+
+plumbing::RunFile::Continue Recorder::flush_for_checkpoint() {
+  run_->flush();
+  return {run_->rows("time"), run_->frames_written()};
+}
+
+void Recorder::write_running() const {
+  Json j;
+  j["status"] = "running";
+  j["scene"] = scene_.name;
+  j["scene_hash"] = scene_.hash;
+  j["pid"] = static_cast<long long>(getpid());
+  std::string text = j.dump(2) + "\n";
+  text.resize(std::max(text.size(), kSummaryRoom), ' ');  // JSON allows trailing white space
+  write_text(text, out_dir_ + "/summary.json");
+}
+
+void Recorder::write_index() const {
+  write_text(plumbing::xdmf_document("run.h5", frames_, scene_.needs_fluid() ? &grid_ : nullptr),
+             out_dir_ + "/run.xdmf");
 }
 
 void Recorder::set_time(const TimeBase& time, Tick end_tick) {
@@ -105,6 +174,15 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
 
 void Recorder::write_frame(CouplerState& s) {
   const auto t0 = Clock::now();
+  // A write that fails for want of space can leave an HDF5 file unreadable: stop before,
+  // while run.h5 holds every frame so far, when the disk lacks room for this frame twice
+  // over (its data, the series rows since the last one, and the file's own bookkeeping).
+  const double per_particle = 7.0 * sizeof(double), per_cell = 5.0 * sizeof(double);
+  const double frame = per_particle * static_cast<double>(s.particles.position.size()) +
+                       (scene_.needs_fluid() ? per_cell * static_cast<double>(grid_.cells()) : 0.0) +
+                       64.0 * sizeof(double) * static_cast<double>(s.coupling_steps + 1 - rows_at_last_frame_);
+  check_space(out_dir_ + "/run.h5", 2.0 * frame + 65536.0);
+  rows_at_last_frame_ = s.coupling_steps + 1;
   const plumbing::FrameParticles p{s.particles.position, s.particles.velocity, s.particles.radius};
   const plumbing::FrameFields f{grid_.nx,   grid_.ny,       grid_.nz,
                                 s.porosity, s.gas.velocity, s.gas.pressure};
@@ -112,9 +190,20 @@ void Recorder::write_frame(CouplerState& s) {
   run_->write_frame(run_->frames_written(), t, p, &f);
   // The index after the frame it names, so that every frame it names is on disk.
   frames_.push_back({t, p.radius.size()});
-  write_text(plumbing::xdmf_document("run.h5", frames_, scene_.needs_fluid() ? &grid_ : nullptr),
-             out_dir_ + "/run.xdmf");
+  write_index();
   s.costs.output += since(t0);
+}
+
+void Recorder::check_space(const std::string& file, double bytes) const {
+  struct statvfs fs;
+  if (::statvfs(out_dir_.c_str(), &fs) != 0) return;  // not knowable here: the writes will tell
+  const double free = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  if (free < bytes) {
+    run_->abandon();  // as on disk now: every frame and row before this one
+    throw RunError("cannot write '" + file + "': No space left on device (" + std::to_string(free / 1e3) +
+                   " kB free, the next write needs about " + std::to_string(bytes / 1e3) +
+                   " kB; the file holds everything written before)");
+  }
 }
 
 void Recorder::write_bed(const CouplerState& s) const {
@@ -152,8 +241,19 @@ void Recorder::progress(const CouplerState& s, bool final) {
   log::info(line);
 }
 
-void Recorder::finish(const CouplerState& s, const RunReport& r) {
-  if (run_) run_->flush();
+void Recorder::finish(const CouplerState& s, const RunReport& report) {
+  // The summary is written whatever happens to run.h5 (a full disk): then it says why.
+  RunReport r = report;
+  std::string output_error;
+  try {
+    if (run_) run_->flush();
+  } catch (const std::exception& e) {
+    output_error = e.what();
+    if (r.status == "ok" || r.status == "interrupted") {
+      r.status = "failed";
+      r.error = output_error;
+    }
+  }
   const double wall = since(start_);
   // Decoding happens inside the waits; encoding and sending outside them.
   const double messaging = std::max(0.0, r.dem.wait_seconds + r.fluid.wait_seconds -
@@ -165,6 +265,8 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
   Json j;
   j["status"] = r.status;
   if (!r.error.empty()) j["error"] = r.error;
+  if (r.resumed_from >= 0.0) j["resumed_from_time"] = r.resumed_from;  // wall and costs: this process only
+  if (r.checkpoints > 0) j["checkpoint"] = {{"file", "checkpoint.h5"}, {"time", r.checkpoint_time}, {"written", r.checkpoints}};
   j["scene"] = scene_.name;
   j["scene_hash"] = scene_.hash;
   j["wall_seconds"] = wall;
@@ -316,7 +418,8 @@ void Recorder::finish(const CouplerState& s, const RunReport& r) {
                                      {"final_velocity", vec(p.velocity[i])}};
     }
   }
-  write_text(j.dump(2) + "\n", out_dir_ + "/summary.json");
+  write_text(j.dump(2) + "\n", out_dir_ + "/summary.json", /*in_place_if_full=*/true);
+  if (!output_error.empty()) throw RunError(output_error);
 }
 
 }  // namespace cgc::coupler

@@ -14,22 +14,22 @@
 #include "app/state.hpp"
 #include "core/grid.hpp"
 #include "core/ticks.hpp"
+#include "plumbing/h5.hpp"
 #include "plumbing/xdmf.hpp"
-
-namespace cgc::plumbing {
-class RunFile;
-}
 
 namespace cgc::coupler {
 
 /// How the run ended and what it cost, for summary.json.
 struct RunReport {
-  std::string status = "ok";  ///< ok | failed | bad_input
+  std::string status = "ok";  ///< ok | failed | bad_input | interrupted
   std::string error;          ///< why it failed
   LinkCosts dem, fluid;       ///< the services' compute and the coupler's waits
   LinkTraffic traffic;
   std::string porosity_scheme;  ///< in use (fluid runs)
   std::size_t floor_hits = 0;   ///< cells where the porosity floor acted
+  double resumed_from = -1.0;   ///< simulated time of the checkpoint this run resumed [s]; < 0: none
+  double checkpoint_time = -1.0;  ///< of the last checkpoint written [s]; < 0: none
+  std::size_t checkpoints = 0;    ///< written by this run
 };
 
 class Recorder {
@@ -38,8 +38,20 @@ class Recorder {
   Recorder(const Scene& scene, std::string out_dir);
   ~Recorder();
 
-  /// Creates run.h5 with the scene's text and hash, and starts the clock.
+  /// Creates run.h5 with the scene's text and hash, writes summary.json with the status
+  /// "running", and starts the clock.
   void start();
+  /// As start(), for a resumed run: takes up run.h5 where `at` says (cutting off what the
+  /// stopped run wrote after its checkpoint) with the frames `frames`.
+  void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames);
+  /// Removes the last frame (a resumed run's: the end frame of the shorter run it goes on
+  /// from, which an uninterrupted run does not write).
+  void drop_last_frame();
+  /// Throws RunError unless the disk has room for a checkpoint of `bytes`.
+  void check_room_for_checkpoint(double bytes) const { check_space(out_dir_ + "/checkpoint.h5", 2.0 * bytes + 65536.0); }
+  /// Flushes run.h5 and says where it stands (for a checkpoint).
+  plumbing::RunFile::Continue flush_for_checkpoint();
+  const std::vector<plumbing::XdmfFrame>& frames() const { return frames_; }
   /// Records the time base once the DEM has chosen it (run.h5 attributes, progress).
   void set_time(const TimeBase& time, Tick end_tick);
   /// Appends one row of every series for the state at state.tick; `fluid_force` [N] is the
@@ -69,6 +81,11 @@ class Recorder {
   Tick end_tick_ = 0;
   std::unique_ptr<plumbing::RunFile> run_;
   std::vector<plumbing::XdmfFrame> frames_;  ///< those in run.h5, for run.xdmf
+  void write_index() const;  ///< run.xdmf for frames_
+  /// Throws RunError naming `file` unless the run directory's disk has `bytes` free.
+  void check_space(const std::string& file, double bytes) const;
+  std::size_t rows_at_last_frame_ = 0;  ///< series rows when the last frame was written
+  void write_running() const;  ///< summary.json saying that the run is under way
   Clock::time_point start_, last_progress_;
 };
 

@@ -254,6 +254,10 @@ Scene read(SceneReader& r) {
                                  "longest wait for a service's answer before the run stops"});
   s.run.connect_timeout = r.number({"run.connect_timeout", 30.0, 0.0, 1e5, true, "s",
                                     "longest wait for the services to connect"});
+  s.run.checkpoint_interval = r.number(
+      {"run.checkpoint_interval", 0.0, 0.0, 1e6, false, "s",
+       "simulated time between checkpoints (checkpoint.h5 in the run directory; also written on SIGINT and "
+       "SIGTERM and at the end); 0: only on SIGINT and SIGTERM"});
 
   s.run.settle_speed = r.number({"run.settle_speed", 0.0, 0.0, 1e3, false, "m/s",
                                  "stop once the rms particle speed sqrt(2 KE / M) is below this; 0: run the whole duration"});
@@ -324,6 +328,12 @@ Scene read(SceneReader& r) {
 
 }  // namespace
 
+const std::vector<std::string>& resume_free_keys() {
+  static const std::vector<std::string> keys{"run.duration",        "run.checkpoint_interval", "run.step_timeout",
+                                             "run.connect_timeout", "dem.threads",             "fluid.threads"};
+  return keys;
+}
+
 Scene read_scene(const YAML::Node& doc) {
   SceneReader r(doc);
   Scene s = read(r);
@@ -332,6 +342,15 @@ Scene read_scene(const YAML::Node& doc) {
   out << doc;
   s.text = out.c_str();
   s.hash = fnv1a_hex(s.text);
+  YAML::Node fixed = YAML::Clone(doc);
+  for (const std::string& key : resume_free_keys()) {
+    const auto dot = key.find('.');
+    YAML::Node section = fixed[key.substr(0, dot)];
+    if (section.IsMap()) section.remove(key.substr(dot + 1));
+  }
+  YAML::Emitter fixed_out;
+  fixed_out << fixed;
+  s.resume_hash = fnv1a_hex(fixed_out.c_str());
   return s;
 }
 

@@ -35,6 +35,9 @@ using ModelOptions = std::map<std::string, std::string>;
 struct Scene {
   std::string text;            ///< the scene after overrides, as YAML
   std::string hash;            ///< hex digest of `text`
+  /// Hex digest of `text` without the keys a resumed run may change (resume_free_keys()):
+  /// a checkpoint continues only a scene with the same resume_hash.
+  std::string resume_hash;
   std::string name, description;
 
   Vec3 box_lo, box_hi;         ///< the domain [m]
@@ -102,6 +105,7 @@ struct Scene {
     double duration = 1.0;           ///< simulated time [s]
     double step_timeout = 120.0;     ///< longest wait for one answer [s]
     double connect_timeout = 30.0;   ///< longest wait for services to say Hello [s]
+    double checkpoint_interval = 0.0;  ///< simulated time between checkpoints [s]; 0: none
     double settle_speed = 0.0;       ///< stop once the rms particle speed is below [m/s]; 0: never
     double settle_min_time = 0.0;    ///< ... but not before this time [s]
     /// Stop once the named series are known to a relative tolerance (coupling/statistics.hpp);
@@ -146,6 +150,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& sets =
 
 /// Reads and validates a parsed document (`origin` names it in messages).
 Scene read_scene(const YAML::Node& doc);
+
+/// The scene keys a resumed run may change from the run that wrote its checkpoint (a
+/// longer run.duration to go on further, other timeouts, other thread counts: results do
+/// not depend on them).
+const std::vector<std::string>& resume_free_keys();
 
 /// The run.stop_when rule of `scene`, its horizon run.duration.
 coupling::StopRule stop_rule(const Scene& scene);

@@ -55,6 +55,12 @@ struct GasState {
   bool held = false;                    ///< the last answer was to a hold: the fields as they were
 };
 
+/// A service's checkpoint image, as it answered Checkpoint (opaque to the coupler).
+struct ServiceImage {
+  std::string format;  ///< the service's name for its layout (CheckpointState.format)
+  std::string state;
+};
+
 /// The step the DEM chose for the scene's particles and contact law (its answer to Setup).
 struct DemStep {
   double time_step = 0.0;         ///< one tick [s]

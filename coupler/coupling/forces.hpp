@@ -33,6 +33,7 @@
 #include <span>
 #include <vector>
 
+#include "core/bytes.hpp"
 #include "core/grid.hpp"
 #include "core/vec3.hpp"
 #include "coupling/chunked_sum.hpp"
@@ -120,6 +121,11 @@ class ForceModel {
   const ParticleForces& last_forces() const { return forces_; }
   /// Conservation of the last forces() call.
   const Conservation& conservation() const { return conservation_; }
+
+  /// Checkpoints: the last exchange and forces, which refresh() and last_forces() continue.
+  void save(ByteWriter& out) const;
+  /// Throws RunError on an image of another grid.
+  void load(ByteReader& in);
 
  private:
   void resize(std::size_t n);

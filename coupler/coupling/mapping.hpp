@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bytes.hpp"
 #include "core/grid.hpp"
 #include "core/registry.hpp"
 #include "core/vec3.hpp"
@@ -96,6 +97,15 @@ class Mapper {
 
   /// Cells the floor has acted on over all calls so far.
   std::size_t floor_hits_total() const { return floor_hits_total_; }
+
+  /// The fields of the last map() or update() (empty before).
+  const CellFields& last() const { return fields_; }
+
+  /// Checkpoints: the last mapping as update() continues it (the deposited sums and the
+  /// fields), so that a restored Mapper of the same grid and parameters gives the same bits.
+  void save(ByteWriter& out) const;
+  /// Throws RunError on an image of another grid.
+  void load(ByteReader& in);
   /// The scheme in use.
   PorosityScheme scheme() const { return scheme_; }
   /// Smoothing standard deviation in use [m] (0 unless `smoothed`).

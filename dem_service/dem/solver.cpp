@@ -39,6 +39,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/bytes.hpp"
 #include "core/error.hpp"
 #include "core/sphere.hpp"
 #include "dem/bed.hpp"
@@ -196,6 +197,9 @@ struct SolverState {
   std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
 
   double kick_drift();
+  // Checkpoints (Solver::save): every member a later step reads, in one order.
+  void save(ByteWriter& o) const;
+  void load(ByteReader& in);
   // Sleeping (the Sleep section below).
   Vec3 rest_force(std::size_t i) const {
     return drag ? f_ext[i] + beta[i] * u[i] : f_ext[i];
@@ -235,6 +239,9 @@ struct LawEngine : SolverState {
   virtual void advance(Tick steps) = 0;
   /// The energy stored in the contacts, pairs and walls [J] (Diagnostics).
   virtual double elastic_energy(int threads) const = 0;
+  /// The law's per-pair constants, for checkpoints.
+  virtual void save_law(ByteWriter& o) const = 0;
+  virtual void load_law(ByteReader& in) = 0;
 };
 
 namespace {
@@ -285,6 +292,8 @@ class EngineFor final : public LawEngine {
   }
 
   double elastic_energy(int threads) const override;
+  void save_law(ByteWriter& o) const override { o.put(pc); }
+  void load_law(ByteReader& in) override { in.get(pc, pairs.size(), "pair constants"); }
 
  private:
   Law law;
@@ -606,6 +615,85 @@ double EngineFor<Law, T>::elastic_energy(int threads) const {
   return e;
 }
 
+// Checkpoints. The image holds every member that a later step reads; what the constructor
+// derives from Params (walls, gravity, dt, skin, the sleep thresholds) is not in it, so the
+// Solver restored must be built from the same Params and particles.
+void SolverState::save(ByteWriter& o) const {
+  o.put(builds);
+  o.put(r_max);
+  o.put(drag);
+  for (const auto* a : {&id, &slot}) o.put(*a);
+  for (const auto* a : {&x, &v, &w, &fc, &tc, &f_ext, &u, &x_build, &vp, &wp}) o.put(*a);
+  for (const auto* a : {&r, &m, &inv_m, &inv_i, &beta}) o.put(*a);
+  o.put(xi_wall);
+  o.put(since_check);
+  for (const auto* a : {&asleep, &live, &wake}) o.put(*a);
+  for (const auto* a : {&live_list, &marked, &quiet}) o.put(*a);
+  o.put(live_dirty);
+  for (const auto* a : {&fc_rest, &ext_rest, &fw}) o.put(*a);
+  o.put(load_limit2);
+  o.put(n_asleep);
+  o.put(sleep_stats);
+  o.put(revision);
+  o.put(held_version);
+  for (const auto* a : {&pairs.first, &pairs.second, &pairs.row_start, &pairs.rev_start, &pairs.rev_pair}) o.put(*a);
+  for (const auto* a : {&xi, &pf, &ptj}) o.put(*a);
+}
+
+void SolverState::load(ByteReader& in) {
+  const std::size_t n = id.size();
+  in.get(builds);
+  in.get(r_max);
+  in.get(drag);
+  for (auto* a : {&id, &slot}) in.get(*a, n, "particle order");
+  for (auto* a : {&x, &v, &w, &fc, &tc, &f_ext, &x_build, &vp, &wp}) {
+    if (a == &x_build) in.get(u);  // the drag's gas velocity: empty without it
+    in.get(*a, n, "particle vectors");
+  }
+  for (auto* a : {&r, &m, &inv_m, &inv_i}) in.get(*a, n, "particle scalars");
+  in.get(beta);
+  in.get(xi_wall, n, "wall springs");
+  in.get(since_check);
+  const std::size_t ns = sleep.enabled ? n : 0;
+  for (auto* a : {&asleep, &live, &wake}) in.get(*a, ns, "sleep flags");
+  in.get(live_list);
+  in.get(marked);
+  in.get(quiet, ns, "quiet steps");
+  in.get(live_dirty);
+  for (auto* a : {&fc_rest, &ext_rest, &fw}) in.get(*a, ns, "sleep forces");
+  in.get(load_limit2, ns, "sleep loads");
+  in.get(n_asleep);
+  in.get(sleep_stats);
+  in.get(revision);
+  in.get(held_version);
+  held_cached = ~std::uint64_t{0};
+  in.get(pairs.first);
+  in.get(pairs.second, pairs.first.size(), "pair list");
+  in.get(pairs.row_start);
+  in.get(pairs.rev_start);
+  in.get(pairs.rev_pair);
+  in.get(xi, pairs.size(), "tangential springs");
+  in.get(pf, pairs.size(), "pair forces");
+  in.get(ptj);
+  if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
+  // Every index the passes follow must stay in range: a damaged image is refused here.
+  auto below = [&](const std::vector<std::uint32_t>& a, std::size_t limit) {
+    for (std::uint32_t k : a)
+      if (k >= limit) throw RunError(in.what() + ": an index past its array");
+  };
+  below(id, n);
+  below(slot, n);
+  below(pairs.first, n);
+  below(pairs.second, n);
+  below(pairs.rev_pair, pairs.size());
+  below(live_list, n);
+  below(marked, n);
+  if (pairs.row_start.size() != n + 1 || pairs.rev_start.size() != n + 1 ||
+      (n > 0 && (pairs.row_start[n] != pairs.size() || pairs.rev_start[n] != pairs.rev_pair.size())) ||
+      !(ptj.empty() || ptj.size() == pairs.size()))
+    throw RunError(in.what() + ": a pair list of another layout");
+}
+
 double SolverState::kick_drift() {
   const double h = 0.5 * dt;
   auto move = [&](std::size_t i) {
@@ -853,6 +941,40 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
     s.fw.assign(n, Vec3{});
   }
   s.start();
+}
+
+namespace {
+constexpr const char* kImageTag = "cgcosim dem_core solver, layout 1";
+}
+
+std::string Solver::save() const {
+  const LawEngine& s = *impl_->engine;
+  ByteWriter o;
+  o.put(kImageTag);
+  o.put(params_.contact_law);
+  o.put(static_cast<std::uint64_t>(n_));
+  o.put(steps_);
+  s.save(o);
+  s.save_law(o);
+  return o.take();
+}
+
+void Solver::restore(std::string_view image) {
+  ByteReader in(image, "the DEM checkpoint");
+  std::string tag, law;
+  in.get(tag);
+  if (tag != kImageTag) throw RunError("the DEM checkpoint is of another layout ('" + tag.substr(0, 60) + "')");
+  in.get(law);
+  if (law != params_.contact_law)
+    throw RunError("the DEM checkpoint is of the contact law '" + law + "', this run's is '" + params_.contact_law + "'");
+  if (in.get<std::uint64_t>() != n_) throw RunError("the DEM checkpoint holds another number of particles");
+  Tick steps = 0;
+  in.get(steps);
+  LawEngine& s = *impl_->engine;
+  s.load(in);
+  s.load_law(in);
+  in.finish();
+  steps_ = steps;
 }
 
 Solver::~Solver() = default;

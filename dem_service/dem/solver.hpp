@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/ticks.hpp"
@@ -233,6 +234,14 @@ class Solver {
     Vec3 xi;
   };
   std::vector<Spring> springs() const;
+
+  /// Checkpoints: an image of everything the next step depends on (particles in memory
+  /// order, contact springs, neighbour list, held forces, sleep state, step count). A Solver
+  /// built from the same Params and particles and given the image by restore() continues
+  /// bit-identically, on any thread count. restore() throws RunError on an image of
+  /// another layout, contact law or particle count, or a damaged one.
+  std::string save() const;
+  void restore(std::string_view image);
 
  private:
   struct Impl;

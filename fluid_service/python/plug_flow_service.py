@@ -15,12 +15,14 @@ proto/cgcosim.proto (the build puts it in BUILD/proto/python; --pb2-dir points t
 import argparse
 import os
 import socket
+import struct
 import sys
 
 import zmq
 
 PROGRAM = "plug_flow_service.py 0.1.0"
-PROTOCOL_VERSION = 2
+CHECKPOINT_FORMAT = "plug_flow_service.py 1"  # the layout of PlugFlow.checkpoint()
+PROTOCOL_VERSION = 3  # proto/cgcosim.proto, PROTOCOL_VERSION_CURRENT
 
 
 class PlugFlow:
@@ -91,6 +93,27 @@ class PlugFlow:
         self.eps_old = eps
 
 
+    def checkpoint(self):
+        """Everything the next advance depends on, as bytes: the previous layer porosities
+        (none before the first step) and the fields."""
+        eps = self.eps_old if self.eps_old is not None else []
+        arrays = [eps, self.velocity, self.pressure, self.gradient]
+        head = struct.pack("<q", -1 if self.eps_old is None else len(eps))
+        return head + b"".join(struct.pack(f"<{len(a)}d", *a) for a in arrays)
+
+    def restore(self, state):
+        n = self.nx * self.ny * self.nz
+        (m,) = struct.unpack_from("<q", state, 0)
+        layers = max(m, 0)
+        if m not in (-1, self.ny) or len(state) != 8 + 8 * (layers + 7 * n):
+            raise RuntimeError(f"the checkpoint does not fit a plug_flow model of {n} cells")
+        values = struct.unpack_from(f"<{layers + 7 * n}d", state, 8)
+        self.eps_old = None if m < 0 else list(values[:layers])
+        self.velocity = list(values[layers:layers + 3 * n])
+        self.pressure = list(values[layers + 3 * n:layers + 4 * n])
+        self.gradient = list(values[layers + 4 * n:])
+
+
 class Link:
     """The service's end of the transport: a DEALER named `fluid`, versioned and numbered."""
 
@@ -148,6 +171,7 @@ def serve(endpoint, wire, timeout_s):
     hello.hello.host = socket.gethostname()
     hello.hello.pid = os.getpid()
     hello.hello.capabilities.append("model:plug_flow")
+    hello.hello.capabilities.append("checkpoint")
     link.send(hello)
     model, tick, tick_seconds, held = None, 0, 0.0, None
 
@@ -188,6 +212,20 @@ def serve(endpoint, wire, timeout_s):
                 model.advance(t, dt, *held)
                 tick = until
                 answer(until)
+            elif body == "checkpoint":  # between two steps: the state, opaque to the coupler
+                if e.sim_tick != tick:
+                    raise RuntimeError(f"Checkpoint at tick {e.sim_tick}, but this service is at {tick}")
+                c = wire.Envelope()
+                c.sim_tick = tick
+                c.checkpoint_state.format = CHECKPOINT_FORMAT
+                c.checkpoint_state.state = model.checkpoint()
+                link.send(c)
+            elif body == "restore":  # after Setup: go on from a checkpoint of the same scene
+                if e.restore.format != CHECKPOINT_FORMAT:
+                    raise RuntimeError(f"a checkpoint of layout '{e.restore.format}', this service reads '{CHECKPOINT_FORMAT}'")
+                model.restore(e.restore.state)
+                tick = e.sim_tick
+                answer(tick)
             elif body == "shutdown":
                 return 0
             elif body == "error":

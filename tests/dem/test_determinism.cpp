@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "core/error.hpp"
 #include "core/lattice.hpp"
 #include "dem/solver.hpp"
 #include "dem_test_util.hpp"
@@ -93,6 +94,80 @@ TEST(Determinism, ReorderingStaysHiddenBehindParticleIds) {
   EXPECT_GT(s.neighbour_builds(), 5u);
   const std::vector<double> r = s.radii();
   for (std::size_t i = 0; i < r.size(); ++i) ASSERT_EQ(r[i], b.particles[i].radius);
+}
+
+
+// Checkpoints (Solver::save / restore): a solver built from the same Params and particles
+// and given the image of another one half way continues bit-identically, on another
+// thread count: the particles in memory order, the springs, the neighbour list and the
+// forces of the last step all travel in the image. Checked on the settling box (contacts,
+// rebuilds, rotation), with the linearised drag and external forces on, and with sleeping.
+void expect_resume_is_bit_identical(const Box& b, bool with_forces) {
+  const int saved = omp_get_max_threads();
+  const std::size_t n = b.particles.size();
+  std::vector<Vec3> force(n, Vec3{0.0, 1e-5, 0.0}), u(n, Vec3{0.0, 0.3, 0.0});
+  std::vector<double> beta(n, 2e-4);
+  auto forces = [&](Solver& s) {
+    if (!with_forces) return;
+    s.set_external_forces(force);
+    s.set_linearised_drag(beta, u);
+  };
+  omp_set_num_threads(1);
+  Solver whole(b.params, b.particles);
+  forces(whole);
+  whole.advance(1000);  // two calls, as the resumed run makes (revision() counts calls)
+  whole.advance(1000);
+  Solver first(b.params, b.particles);
+  forces(first);
+  first.advance(1000);
+  const std::string image = first.save();
+  omp_set_num_threads(2);
+  Solver resumed(b.params, b.particles);
+  resumed.restore(image);
+  EXPECT_EQ(resumed.steps_done(), 1000);
+  resumed.advance(1000);
+  omp_set_num_threads(saved);
+  EXPECT_GT(whole.neighbour_builds(), 3u);
+  EXPECT_TRUE(same_bits(whole.positions(), resumed.positions()));
+  EXPECT_TRUE(same_bits(whole.velocities(), resumed.velocities()));
+  EXPECT_TRUE(same_bits(whole.angular_velocities(), resumed.angular_velocities()));
+  EXPECT_TRUE(same_bits(whole.contact_forces(), resumed.contact_forces()));
+  EXPECT_EQ(whole.revision(), resumed.revision());
+  EXPECT_EQ(whole.steps_done(), resumed.steps_done());
+  const Diagnostics d1 = whole.diagnostics(), d2 = resumed.diagnostics();
+  EXPECT_EQ(std::memcmp(&d1, &d2, sizeof(Diagnostics)), 0);
+}
+
+TEST(Checkpoint, ARestoredSolverContinuesBitIdentically) {
+  expect_resume_is_bit_identical(settling_box(), false);
+}
+
+TEST(Checkpoint, ARestoredSolverWithDragContinuesBitIdentically) {
+  expect_resume_is_bit_identical(settling_box(), true);
+}
+
+TEST(Checkpoint, ARestoredSleepingSolverContinuesBitIdentically) {
+  Box b = settling_box();
+  b.params.sleep.enabled = true;
+  b.params.sleep.speed = 0.05;  // loose, so that grains fall asleep within the 2000 steps
+  b.params.sleep.force = 0.5;
+  b.params.sleep.time = 2e-3;
+  expect_resume_is_bit_identical(b, false);
+}
+
+TEST(Checkpoint, AnImageOfAnotherRunIsRefused) {
+  Box b = settling_box();
+  Solver s(b.params, b.particles);
+  const std::string image = s.save();
+  Box fewer = b;
+  fewer.particles.resize(100);
+  Solver other(fewer.params, fewer.particles);
+  EXPECT_THROW(other.restore(image), RunError);                         // another particle count
+  EXPECT_THROW(s.restore(image.substr(0, image.size() / 2)), RunError);  // truncated
+  EXPECT_THROW(s.restore(image + "x"), RunError);                       // bytes left over
+  std::string damaged = image;
+  damaged[3] ^= 0x20;  // inside the layout tag
+  EXPECT_THROW(s.restore(damaged), RunError);
 }
 
 }  // namespace

@@ -1,0 +1,239 @@
+#include "app/checkpoint.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <map>
+
+#include "core/bytes.hpp"
+#include "core/error.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+void put_dem(ByteWriter& o, const DemState& p) {
+  for (const auto* a : {&p.position, &p.velocity, &p.angular_velocity}) o.put(*a);
+  o.put(p.radius);
+  for (double v : {p.kinetic_energy, p.max_overlap_ratio, p.mean_contacts, p.bed_height, p.bulk_packing_fraction,
+                   p.compute_seconds})
+    o.put(v);
+  o.put(p.steps_done);
+  o.put(p.partial);
+  o.put(p.changed);
+  o.put(p.changed_from_position);
+  o.put(p.changed_from_velocity);
+  o.put(p.sleep);
+}
+
+void get_dem(ByteReader& in, DemState& p) {
+  in.get(p.position);
+  const std::size_t n = p.position.size();
+  in.get(p.velocity, n, "particle velocities");
+  in.get(p.angular_velocity);
+  in.get(p.radius, n, "particle radii");
+  for (double* v : {&p.kinetic_energy, &p.max_overlap_ratio, &p.mean_contacts, &p.bed_height,
+                    &p.bulk_packing_fraction, &p.compute_seconds})
+    in.get(*v);
+  in.get(p.steps_done);
+  in.get(p.partial);
+  in.get(p.changed);
+  in.get(p.changed_from_position, p.changed.size(), "changed particles");
+  in.get(p.changed_from_velocity, p.changed.size(), "changed particles");
+  in.get(p.sleep);
+  for (std::uint32_t i : p.changed)
+    if (i >= n) throw RunError(in.what() + ": a changed particle past the particles");
+}
+
+void put_gas(ByteWriter& o, const GasState& g) {
+  o.put(g.velocity);
+  o.put(g.pressure);
+  o.put(g.pressure_gradient);
+  o.put(g.iterations);
+  o.put(g.residual);
+  o.put(g.compute_seconds);
+  o.put(g.held);
+}
+
+void get_gas(ByteReader& in, GasState& g) {
+  in.get(g.velocity);
+  in.get(g.pressure, g.velocity.size(), "gas pressure");
+  in.get(g.pressure_gradient, g.velocity.size(), "gas pressure gradient");
+  in.get(g.iterations);
+  in.get(g.residual);
+  in.get(g.compute_seconds);
+  in.get(g.held);
+}
+
+/// Every scalar of a YAML document by its dotted path (list entries as path.N).
+void flatten(const YAML::Node& node, const std::string& path, std::map<std::string, std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) flatten(kv.second, path.empty() ? kv.first.as<std::string>() : path + "." + kv.first.as<std::string>(), out);
+  } else if (node.IsSequence()) {
+    for (std::size_t k = 0; k < node.size(); ++k) flatten(node[k], path + "." + std::to_string(k), out);
+  } else if (node.IsScalar()) {
+    out[path] = node.Scalar();
+  }
+}
+
+/// The first key (outside resume_free_keys()) whose value differs between two scene texts.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::map<std::string, std::string> fa, fb;
+  try {
+    flatten(YAML::Load(a), "", fa);
+    flatten(YAML::Load(b), "", fb);
+  } catch (const YAML::Exception&) {
+    return "the scene text";
+  }
+  const auto& free = resume_free_keys();
+  auto counts = [&](const std::string& key) { return std::find(free.begin(), free.end(), key) == free.end(); };
+  for (const auto& [key, value] : fa)
+    if (counts(key) && (!fb.count(key) || fb[key] != value))
+      return key + " (" + value + " in the checkpoint, " + (fb.count(key) ? fb[key] : "absent") + " now)";
+  for (const auto& [key, value] : fb)
+    if (counts(key) && !fa.count(key)) return key + " (absent in the checkpoint, " + value + " now)";
+  return "a key's form (the same values written differently)";
+}
+
+}  // namespace
+
+std::string checkpoint_path(const std::string& out_dir) { return out_dir + "/checkpoint.h5"; }
+
+std::string save_state(const CouplerState& s) {
+  ByteWriter o;
+  o.put(s.tick);
+  o.put(s.coupling_steps);
+  put_dem(o, s.particles);
+  put_gas(o, s.gas);
+  for (const auto* a : {&s.porosity, &s.fine_diameter, &s.density, &s.volume}) o.put(*a);
+  o.put(s.total_mass);
+  o.put(s.initial_bed_height);
+  const BedSeries& b = s.series;
+  for (const auto* a : {&b.time, &b.pressure_gradient, &b.pressure_drop, &b.porosity, &b.rms_speed, &b.bed_height})
+    o.put(*a);
+  o.put(s.stop.reason);
+  o.put(s.stop.precision_reached);
+  o.put(s.stats);
+  o.put(s.costs);
+  o.put(s.skipped);
+  const GasHoldState& h = s.hold;
+  o.put(h.change);
+  o.put(h.velocity_before);
+  o.put(h.gradient_before);
+  o.put(h.porosity_solved);
+  o.put(h.solved_at);
+  o.put(h.held_since);
+  return o.take();
+}
+
+void load_state(std::string_view image, CouplerState& s) {
+  ByteReader in(image, "the coupler's checkpoint");
+  in.get(s.tick);
+  in.get(s.coupling_steps);
+  get_dem(in, s.particles);
+  get_gas(in, s.gas);
+  const std::size_t n = s.particles.position.size();
+  in.get(s.porosity);
+  for (auto* a : {&s.fine_diameter, &s.density, &s.volume}) in.get(*a, n, "particle properties");
+  in.get(s.total_mass);
+  in.get(s.initial_bed_height);
+  BedSeries& b = s.series;
+  in.get(b.time);
+  for (auto* a : {&b.pressure_gradient, &b.pressure_drop, &b.porosity, &b.rms_speed, &b.bed_height})
+    in.get(*a, b.time.size(), "bed series");
+  in.get(s.stop.reason);
+  in.get(s.stop.precision_reached);
+  in.get(s.stats);
+  in.get(s.costs);
+  in.get(s.skipped);
+  GasHoldState& h = s.hold;
+  in.get(h.change);
+  in.get(h.velocity_before);
+  in.get(h.gradient_before);
+  in.get(h.porosity_solved);
+  in.get(h.solved_at);
+  in.get(h.held_since);
+  in.finish();
+}
+
+void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const CouplerState& state) {
+  plumbing::CheckpointFile f;
+  f.text["layout"] = kCheckpointLayout;
+  f.text["scene"] = c.scene_text;
+  f.text["scene_hash"] = c.scene_hash;
+  f.text["resume_hash"] = c.resume_hash;
+  f.text["dem_format"] = c.dem.format;
+  f.text["fluid_format"] = c.fluid.format;
+  f.text["time"] = std::to_string(static_cast<double>(c.tick) * c.time_step);
+  ByteWriter head;  // the numbers a resume checks, bit for bit
+  head.put(c.tick);
+  head.put(c.time_step);
+  head.put(c.ticks_per_coupling);
+  head.put(c.output.rows);
+  head.put(c.output.frames);
+  head.put(c.frames);
+  f.images["run"] = head.take();
+  f.images["coupler"] = c.state;
+  f.images["interphase"] = c.interphase;
+  f.images["dem"] = c.dem.state;
+  if (!c.fluid.format.empty()) f.images["fluid"] = c.fluid.state;
+  const std::uint64_t n = state.particles.position.size();
+  auto flat = [](const std::vector<Vec3>& v) {
+    return std::vector<double>(&v.data()->x, &v.data()->x + 3 * v.size());
+  };
+  if (n > 0) {
+    f.arrays["/particles/position"] = {flat(state.particles.position), {n, 3}};
+    f.arrays["/particles/velocity"] = {flat(state.particles.velocity), {n, 3}};
+    f.arrays["/particles/radius"] = {state.particles.radius, {n}};
+  }
+  plumbing::write_checkpoint_file(checkpoint_path(out_dir), f);
+}
+
+Checkpoint read_checkpoint(const std::string& out_dir, const Scene& scene) {
+  const std::string path = checkpoint_path(out_dir);
+  plumbing::CheckpointFile f;
+  try {
+    f = plumbing::read_checkpoint_file(path);
+  } catch (const RunError& e) {
+    throw InputError("--resume", std::string(e.what()) + ": nothing to resume in '" + out_dir + "'");
+  }
+  auto text = [&](const std::string& key) {
+    const auto it = f.text.find(key);
+    return it == f.text.end() ? std::string() : it->second;
+  };
+  if (text("layout") != kCheckpointLayout)
+    throw InputError("--resume", path + " is of the layout '" + text("layout") + "'; this coupler reads '" +
+                                     kCheckpointLayout + "' (it was written by another version)");
+  if (text("resume_hash") != scene.resume_hash)
+    throw InputError("--resume", path + " is of another scene: " + first_difference(text("scene"), scene.text) +
+                                     " differs (a resumed run may change only run.duration, the timeouts, "
+                                     "run.checkpoint_interval and the thread counts)");
+  Checkpoint c;
+  c.scene_text = text("scene");
+  c.scene_hash = text("scene_hash");
+  c.resume_hash = text("resume_hash");
+  c.dem.format = text("dem_format");
+  c.fluid.format = text("fluid_format");
+  try {
+    ByteReader head(f.images.at("run"), "the checkpoint's run image");
+    head.get(c.tick);
+    head.get(c.time_step);
+    head.get(c.ticks_per_coupling);
+    head.get(c.output.rows);
+    head.get(c.output.frames);
+    head.get(c.frames);
+    head.finish();
+    c.state = f.images.at("coupler");
+    c.interphase = f.images.at("interphase");
+    c.dem.state = f.images.at("dem");
+    if (!c.fluid.format.empty()) c.fluid.state = f.images.at("fluid");
+  } catch (const std::out_of_range&) {
+    throw InputError("--resume", path + " lacks an image (damaged)");
+  } catch (const RunError& e) {
+    throw InputError("--resume", e.what());
+  }
+  if (c.tick <= 0 || !(c.time_step > 0.0) || c.ticks_per_coupling <= 0 || c.output.frames != c.frames.size())
+    throw InputError("--resume", path + " holds an impossible time base (damaged)");
+  return c;
+}
+
+}  // namespace cgc::coupler

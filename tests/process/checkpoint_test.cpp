@@ -1,0 +1,243 @@
+// Checkpoints and the run directory, through the real processes: a run killed or
+// interrupted and resumed from its checkpoint is bit-identical to one that ran through, on
+// another thread count; a checkpoint of another scene is refused; a run directory is never
+// written by two runs, never mixed with an old run's files, and a full disk stops a run
+// cleanly with its output readable.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "plumbing/h5.hpp"
+#include "process.hpp"
+
+namespace cgc::test {
+namespace {
+
+pid_t read_pid(const std::string& path) { return static_cast<pid_t>(std::atol(read_file(path).c_str())); }
+
+/// Waits up to `seconds` for process `pid` to end.
+bool gone(pid_t pid, double seconds) {
+  for (int i = 0; i < seconds * 20 && alive(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return !alive(pid);
+}
+
+std::string compare(const std::string& a, const std::string& b) {
+  const Finished f = run_command(script("compare_runs") + " --other-threads " + a + " " + b, 120);
+  return f.status == 0 ? "" : "compare_runs exit " + std::to_string(f.status) + ":\n" + f.output;
+}
+
+// The tiny poured bed of tests/process/tiny_bed.yaml with gas, 0.6 s: it settles, and in the
+// second variant falls asleep, so that the DEM answers with the particles that moved only and
+// the gas is held steady (the coupler's partial re-mapping and kept forces cross the
+// checkpoint too). Checkpoints every 0.05 s.
+struct Case {
+  const char* name;
+  const char* sets;
+};
+const Case kCases[] = {
+    {"poured", ""},
+    {"asleep",
+     " --set run.skip.sleep=true --set run.skip.steady_gas=true --set run.skip.sleep_speed=0.02"
+     " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2"},
+};
+
+std::string bed_args(const Case& c) {
+  return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml --set run.duration=0.6 " +
+         "--set run.checkpoint_interval=0.05 --set output.frame_interval=0.05" + c.sets;
+}
+
+class Resume : public testing::TestWithParam<Case> {};
+
+TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
+  const Case& c = GetParam();
+  const std::string whole = fresh_dir(std::string("whole_") + c.name);
+  const std::string cut = fresh_dir(std::string("cut_") + c.name);
+  const Finished w = run_command(run_script() + " " + bed_args(c) + " --out " + whole + " --threads 1", 300);
+  ASSERT_EQ(w.status, 0) << w.output;
+
+  // The run that is killed: once the checkpoint at 0.3 s is written, the DEM is stopped (so
+  // the coupler waits, not writes) and the coupler killed, as a crash would.
+  BackgroundRun run(bed_args(c) + " --out " + cut + " --threads 1", cut + "/run.out");
+  ASSERT_TRUE(wait_for_text(cut + "/coupler.log", "checkpoint at t = 0.3", 120)) << read_file(cut + "/run.out");
+  const pid_t dem = read_pid(cut + "/dem.pid"), coupler = read_pid(cut + "/coupler.pid");
+  ASSERT_EQ(kill(dem, SIGSTOP), 0);
+  ASSERT_EQ(kill(coupler, SIGKILL), 0);
+  kill(dem, SIGCONT);
+  EXPECT_EQ(run.wait(30), 128 + SIGKILL) << read_file(cut + "/run.out");
+  EXPECT_NE(read_file(cut + "/summary.json").find("\"status\": \"running\""), std::string::npos)
+      << "a killed run's summary says it did not finish";
+
+  // Resumed on two threads per service: the results may not depend on it.
+  const Finished r = run_command(run_script() + " " + bed_args(c) + " --out " + cut + " --resume --threads 2", 300);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed from the checkpoint at t = 0.3"), std::string::npos) << r.output;
+  EXPECT_EQ(compare(whole, cut), "");
+  if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
+    const std::string s = read_file(cut + "/summary.json");
+    EXPECT_GT(json_number(s, "fluid_steps_held"), 0.0) << s;
+    EXPECT_GT(json_number(s, "partial", "mappings"), 0.0) << s;
+  }
+}
+
+TEST_P(Resume, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
+  const Case& c = GetParam();
+  const std::string whole = fresh_dir(std::string("whole2_") + c.name);
+  const std::string cut = fresh_dir(std::string("int_") + c.name);
+  const std::string args = bed_args(c) + " --set run.checkpoint_interval=0";  // only on the signal
+  ASSERT_EQ(run_command(run_script() + " " + args + " --out " + whole, 300).status, 0);
+  BackgroundRun run(args + " --out " + cut, cut + "/run.out");
+  ASSERT_TRUE(wait_for_text(cut + "/coupler.log", "coupling steps", 120)) << read_file(cut + "/run.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the run (1-2 s in all)
+  ASSERT_EQ(kill(read_pid(cut + "/coupler.pid"), SIGINT), 0);
+  EXPECT_EQ(run.wait(60), 130) << read_file(cut + "/run.out");
+  const std::string summary = read_file(cut + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  const double stopped = json_number(summary, "sim_seconds");
+  EXPECT_GT(stopped, 0.0);
+  EXPECT_LT(stopped, 0.6);
+  EXPECT_EQ(json_number(summary, "time", "checkpoint"), stopped) << summary;
+  const Finished r = run_command(run_script() + " " + args + " --out " + cut + " --resume", 300);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(compare(whole, cut), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Beds, Resume, testing::ValuesIn(kCases),
+                         [](const testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(Resume, CtrlCStopsTheRunWithACheckpointNotAtOnce) {
+  // Ctrl-C reaches scripts/run and the coupler together (one process group): the coupler
+  // must count it once and stop after its step with a checkpoint.
+  const std::string dir = fresh_dir("ctrl_c");
+  BackgroundRun run(scene_path("falling_particle.yaml") + " --out " + dir + " --set run.duration=1000", dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "coupling steps", 60)) << read_file(dir + "/run.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const pid_t coupler = read_pid(dir + "/coupler.pid");
+  ASSERT_EQ(kill(-run.pid(), SIGINT), 0);
+  EXPECT_TRUE(gone(coupler, 30));
+  const std::string summary = read_file(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary << read_file(dir + "/coupler.log");
+  EXPECT_GT(json_number(summary, "written", "checkpoint"), 0.0) << summary;
+  EXPECT_TRUE(plumbing::has_dataset(dir + "/checkpoint.h5", "/images/dem"));
+}
+
+TEST(Resume, TheFluidServiceInPythonResumesToo) {
+  // The swap of the fluid solver (fluid_service/python/plug_flow_service.py) with
+  // checkpoints: interrupted and resumed, the Python service's run matches the C++ service's
+  // uninterrupted run bit for bit.
+  const std::string sets =
+      " --set fluid.model=plug_flow --set gas.inflow_velocity=2.0 --set run.duration=0.3"
+      " --set fluid.cells=[2,25,2] --set coupling.drag_law=di_felice --set output.frame_interval=0.1";
+  const std::string cpp = fresh_dir("resume_plug_cpp"), py = fresh_dir("resume_plug_py");
+  const std::string service = " --fluid-cmd '/usr/bin/python3 " + std::string(CGC_SOURCE_DIR) +
+                              "/fluid_service/python/plug_flow_service.py --pb2-dir " + CGC_BINARY_DIR +
+                              "/proto/python'";
+  ASSERT_EQ(run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + cpp + sets, 300).status, 0);
+  BackgroundRun run(scene_path("falling_particle.yaml") + " --out " + py + sets + service, py + "/run.out");
+  ASSERT_TRUE(wait_for_text(py + "/coupler.log", "coupling steps", 120)) << read_file(py + "/run.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(kill(read_pid(py + "/coupler.pid"), SIGINT), 0);
+  ASSERT_EQ(run.wait(60), 130) << read_file(py + "/run.out") << read_file(py + "/fluid.log");
+  const Finished r = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + py + sets +
+                                     service + " --resume",
+                                 300);
+  ASSERT_EQ(r.status, 0) << r.output << read_file(py + "/fluid.log");
+  EXPECT_NE(r.output.find("resumed from the checkpoint"), std::string::npos) << r.output;
+  EXPECT_EQ(compare(cpp, py), "");
+}
+
+TEST(Resume, ACheckpointOfAnotherSceneIsRefusedNamingTheKey) {
+  const std::string dir = fresh_dir("other_scene");
+  const std::string fp = scene_path("falling_particle.yaml") + " --set run.duration=0.02 --set run.checkpoint_interval=0.01";
+  ASSERT_EQ(run_command(run_script() + " " + fp + " --out " + dir, 120).status, 0);
+  const Finished other =
+      run_command(run_script() + " " + fp + " --out " + dir + " --resume --set gas.density=1.0 --set run.duration=0.04", 60);
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("gas.density"), std::string::npos) << other.output;
+  const Finished done = run_command(run_script() + " " + fp + " --out " + dir + " --resume", 60);
+  EXPECT_EQ(done.status, 2) << "nothing left to run: " << done.output;
+  EXPECT_NE(done.output.find("run.duration"), std::string::npos) << done.output;
+  const std::string empty = fresh_dir("no_checkpoint");
+  const Finished none = run_command(run_script() + " " + fp + " --out " + empty + " --resume", 60);
+  EXPECT_EQ(none.status, 2) << none.output;
+  EXPECT_NE(none.output.find("no checkpoint.h5"), std::string::npos) << none.output;
+  // Longer, on: the resumed run goes on from the end of the first.
+  const Finished longer = run_command(run_script() + " " + fp + " --out " + dir + " --resume --set run.duration=0.04", 120);
+  EXPECT_EQ(longer.status, 0) << longer.output;
+  const auto time = plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values;
+  ASSERT_EQ(time.size(), 41u);
+  EXPECT_NEAR(time.back(), 0.04, 1e-12);
+}
+
+TEST(RunDirectory, ASecondRunIntoARunningRunsDirectoryIsRefused) {
+  const std::string dir = fresh_dir("two_runs");
+  BackgroundRun first(scene_path("falling_particle.yaml") + " --out " + dir + " --set run.duration=1000", dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "coupling steps", 60)) << read_file(dir + "/run.out");
+  const std::string log_before = read_file(dir + "/dem.log");
+  for (const char* mode : {"", " --overwrite"}) {
+    const Finished second = run_command(
+        run_script() + " " + scene_path("falling_particle.yaml") + " --out " + dir + mode + " --set run.duration=0.01", 60);
+    EXPECT_EQ(second.status, 2) << second.output;
+    EXPECT_NE(second.output.find("another run (pid " + std::to_string(read_pid(dir + "/coupler.pid"))),
+              std::string::npos)
+        << second.output;
+  }
+  EXPECT_EQ(read_file(dir + "/dem.log").substr(0, log_before.size()), log_before) << "the first run's logs were touched";
+  ASSERT_EQ(kill(read_pid(dir + "/coupler.pid"), SIGTERM), 0);
+  EXPECT_EQ(first.wait(30), 130) << read_file(dir + "/run.out");
+  EXPECT_NE(read_file(dir + "/summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+  EXPECT_GT(plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values.size(), 1u);
+}
+
+TEST(RunDirectory, AFinishedRunIsKeptUnlessOverwriteAndNeverMixedWithANewOne) {
+  const std::string dir = fresh_dir("old_run");
+  const std::string fp = scene_path("falling_particle.yaml") + " --out " + dir;
+  ASSERT_EQ(run_command(run_script() + " " + fp + " --set run.duration=0.02", 120).status, 0);
+  const std::string old_summary = read_file(dir + "/summary.json");
+  const Finished again = run_command(run_script() + " " + fp + " --set run.duration=0.03", 60);
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  EXPECT_EQ(read_file(dir + "/summary.json"), old_summary);
+  // Replaced: the old run's summary is gone the moment the new run starts, so that a new run
+  // killed early leaves "running" beside its partial run.h5, never the old "ok".
+  BackgroundRun replace(fp + " --overwrite --set run.duration=1000", dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/summary.json", "\"status\": \"running\"", 60)) << read_file(dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "coupling steps", 60)) << read_file(dir + "/run.out");
+  const pid_t coupler = read_pid(dir + "/coupler.pid");
+  ASSERT_EQ(kill(coupler, SIGKILL), 0);
+  EXPECT_EQ(replace.wait(30), 128 + SIGKILL);
+  EXPECT_NE(read_file(dir + "/summary.json").find("\"status\": \"running\""), std::string::npos);
+  EXPECT_EQ(read_file(dir + "/bed.h5"), "") << "the old run's bed.h5 was left beside the new run";
+}
+
+TEST(Output, AFullDiskStopsTheRunCleanlyWithItsOutputReadable) {
+  // A 400 kB tmpfs fills within a second of frames every coupling step.
+  const std::string dir = fresh_dir("full_disk");
+  if (mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=400k") != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (" << std::strerror(errno) << "; needs root)";
+  struct Unmount {
+    std::string d;
+    ~Unmount() { umount2(d.c_str(), MNT_DETACH); }
+  } unmount{dir};
+  const std::string out = dir + "/run";
+  const Finished f = run_command(run_script() + " " + std::string(CGC_SOURCE_DIR) +
+                                     "/tests/process/tiny_bed.yaml --out " + out +
+                                     " --set run.duration=1 --set output.frame_interval=0.001",
+                                 120);
+  EXPECT_EQ(f.status, 1) << f.output;
+  EXPECT_NE(f.output.find("No space left on device"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find(out), std::string::npos) << "the message names the file: " << f.output;
+  const std::string summary = read_file(out + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("No space left on device"), std::string::npos) << summary;
+  const auto time = plumbing::read_dataset(out + "/run.h5", "/series/time", "run.h5").values;
+  EXPECT_GT(time.size(), 2u) << "run.h5 holds what was flushed before the disk filled";
+  EXPECT_TRUE(plumbing::has_dataset(out + "/run.h5", "/frames/1/particles/position"));
+}
+
+}  // namespace
+}  // namespace cgc::test
