@@ -53,11 +53,11 @@ def finished(run_dir, scene_hash):
 
 def start_args(run_dir, scene_hash):
     """How scripts/run takes up run_dir for the scene with this hash, which has not finished
-    there: ["--resume"] when it holds a checkpoint of a run of the same scene that was
+    there: ["--resume", run_dir] when it holds a checkpoint of a run of the same scene that was
     interrupted or killed (its summary says "interrupted" or still "running"), so that the
     run goes on from it; else ["--overwrite"] (replacing whatever run is there)."""
     s = summary(run_dir)
     if (s and s.get("scene_hash") == scene_hash and s.get("status") in ("interrupted", "running")
             and os.path.exists(os.path.join(run_dir, "checkpoint.h5"))):
-        return ["--resume"]
+        return ["--resume", run_dir]
     return ["--overwrite"]

@@ -73,7 +73,7 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
       << "a killed run's summary says it did not finish";
 
   // Resumed on two threads per service: the results may not depend on it.
-  const Finished r = run_command(run_script() + " " + bed_args(c) + " --out " + cut + " --resume --threads 2", 300);
+  const Finished r = run_command(run_script() + " " + bed_args(c) + " --resume " + cut + " --threads 2", 300);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("resumed from the checkpoint at t = 0.3"), std::string::npos) << r.output;
   EXPECT_EQ(compare(whole, cut), "");
@@ -101,7 +101,7 @@ TEST_P(Resume, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
   EXPECT_GT(stopped, 0.0);
   EXPECT_LT(stopped, 0.6);
   EXPECT_EQ(json_number(summary, "time", "checkpoint"), stopped) << summary;
-  const Finished r = run_command(run_script() + " " + args + " --out " + cut + " --resume", 300);
+  const Finished r = run_command(run_script() + " " + args + " --resume " + cut, 300);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(compare(whole, cut), "");
 }
@@ -143,7 +143,7 @@ TEST(Resume, TheFluidServiceInPythonResumesToo) {
   ASSERT_EQ(kill(read_pid(py + "/coupler.pid"), SIGINT), 0);
   ASSERT_EQ(run.wait(60), 130) << read_file(py + "/run.out") << read_file(py + "/fluid.log");
   const Finished r = run_command(run_script() + " " + scene_path("falling_particle.yaml") + " --out " + py + sets +
-                                     service + " --resume",
+                                     service + " --resume " + py,
                                  300);
   ASSERT_EQ(r.status, 0) << r.output << read_file(py + "/fluid.log");
   EXPECT_NE(r.output.find("resumed from the checkpoint"), std::string::npos) << r.output;
@@ -155,18 +155,18 @@ TEST(Resume, ACheckpointOfAnotherSceneIsRefusedNamingTheKey) {
   const std::string fp = scene_path("falling_particle.yaml") + " --set run.duration=0.02 --set run.checkpoint_interval=0.01";
   ASSERT_EQ(run_command(run_script() + " " + fp + " --out " + dir, 120).status, 0);
   const Finished other =
-      run_command(run_script() + " " + fp + " --out " + dir + " --resume --set gas.density=1.0 --set run.duration=0.04", 60);
+      run_command(run_script() + " " + fp + " --resume " + dir + " --set gas.density=1.0 --set run.duration=0.04", 60);
   EXPECT_EQ(other.status, 2) << other.output;
   EXPECT_NE(other.output.find("gas.density"), std::string::npos) << other.output;
-  const Finished done = run_command(run_script() + " " + fp + " --out " + dir + " --resume", 60);
+  const Finished done = run_command(run_script() + " " + fp + " --resume " + dir, 60);
   EXPECT_EQ(done.status, 2) << "nothing left to run: " << done.output;
   EXPECT_NE(done.output.find("run.duration"), std::string::npos) << done.output;
   const std::string empty = fresh_dir("no_checkpoint");
-  const Finished none = run_command(run_script() + " " + fp + " --out " + empty + " --resume", 60);
+  const Finished none = run_command(run_script() + " " + fp + " --resume " + empty, 60);
   EXPECT_EQ(none.status, 2) << none.output;
   EXPECT_NE(none.output.find("no checkpoint.h5"), std::string::npos) << none.output;
   // Longer, on: the resumed run goes on from the end of the first.
-  const Finished longer = run_command(run_script() + " " + fp + " --out " + dir + " --resume --set run.duration=0.04", 120);
+  const Finished longer = run_command(run_script() + " " + fp + " --resume " + dir + " --set run.duration=0.04", 120);
   EXPECT_EQ(longer.status, 0) << longer.output;
   const auto time = plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values;
   ASSERT_EQ(time.size(), 41u);
