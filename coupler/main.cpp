@@ -15,18 +15,21 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: coupler SCENE.yaml [--out DIR] [--set key=value ...] [--endpoint ENDPOINT]\n"
-    "                          [--log-level L] [--check]\n"
+    "                          [--keys DIR] [--log-level L] [--check]\n"
     "       coupler --describe\n"
     "  --out DIR        where run.h5 and summary.json go (default: runs/<scene name>)\n"
     "  --set key=value  overrides a scene key (validated like the file), e.g. --set run.duration=0.5\n"
     "  --endpoint E     where services connect: ipc://PATH or tcp://HOST:PORT\n"
-    "                   (default: ipc://DIR/coupler.sock)\n"
+    "                   (default: ipc://DIR/coupler.sock); tcp://:PORT binds 127.0.0.1\n"
+    "  --keys DIR       CURVE: admit only services holding the keys of DIR/dem.pub, DIR/fluid.pub,\n"
+    "                   with DIR/coupler.key (scripts/keys DIR makes them); required for tcp\n"
+    "                   on a non-loopback address\n"
     "  --check          validate the scene, print the services it needs, its name and hash, exit\n"
     "                   (the DEM service chooses the time step when the run starts)\n"
     "  --describe       print the reference of every scene key (Markdown)\n";
 
 struct Options {
-  std::string scene, out, endpoint;
+  std::string scene, out, endpoint, keys;
   std::vector<std::string> sets;
   bool check = false, describe = false;
   cgc::log::Level level = cgc::log::Level::kInfo;
@@ -43,6 +46,7 @@ Options parse(int argc, char** argv) {
     if (a == "--out") o.out = value();
     else if (a == "--set") o.sets.push_back(value());
     else if (a == "--endpoint") o.endpoint = value();
+    else if (a == "--keys") o.keys = value();
     else if (a == "--log-level") o.level = cgc::log::parse_level(value(), "--log-level");
     else if (a == "--check") o.check = true;
     else if (a == "--describe") o.describe = true;
@@ -97,7 +101,7 @@ int main(int argc, char** argv) {
       endpoint = "ipc://" + out + "/coupler.sock";
       if (endpoint.size() > 100) endpoint = "ipc:///tmp/cgcosim-" + std::to_string(getpid()) + ".sock";
     }
-    cgc::coupler::Orchestrator run(std::move(scene), out, endpoint);
+    cgc::coupler::Orchestrator run(std::move(scene), out, endpoint, o.keys);
     return run.run();
   } catch (const cgc::InputError& e) {
     cgc::log::error(e.what());

@@ -2,6 +2,7 @@
 # the service lifecycle, scene reading and validation, HDF5 output and its XDMF index.
 add_library(cgc_plumbing STATIC
   arrays.cpp
+  curve.cpp
   h5.cpp
   scene_reader.cpp
   service_loop.cpp

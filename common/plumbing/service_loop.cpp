@@ -17,6 +17,7 @@ namespace wire = cgcosim::wire;
 
 struct Options {
   std::string endpoint;
+  std::string keys;  ///< directory of CURVE keys (curve.hpp); "" for none
   log::Level level = log::Level::kInfo;
   double timeout = 60.0;  ///< seconds to wait for Setup
 };
@@ -31,6 +32,8 @@ Options parse(int argc, char** argv, const std::string& program) {
     };
     if (a == "--connect") {
       o.endpoint = value();
+    } else if (a == "--keys") {
+      o.keys = value();
     } else if (a == "--log-level") {
       o.level = log::parse_level(value(), "--log-level");
     } else if (a == "--timeout") {
@@ -38,9 +41,11 @@ Options parse(int argc, char** argv, const std::string& program) {
       if (!(o.timeout > 0.0)) throw InputError("--timeout", "must be a positive number of seconds");
     } else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << program
-                << " --connect ENDPOINT [--log-level debug|info|warn|error] [--timeout SECONDS]\n"
+                << " --connect ENDPOINT [--keys DIR] [--log-level debug|info|warn|error] [--timeout SECONDS]\n"
                    "Connects to the coupler at ENDPOINT (ipc://PATH or tcp://HOST:PORT), takes its\n"
-                   "Setup and runs until Shutdown. --timeout: how long to wait for the Setup.\n";
+                   "Setup and runs until Shutdown. --timeout: how long to wait for the Setup.\n"
+                   "--keys DIR: talk CURVE with the keys DIR/ROLE.key and DIR/coupler.pub (scripts/keys);\n"
+                   "required for tcp to a non-loopback address.\n";
       std::exit(kExitOk);
     } else {
       throw InputError(a, "unknown option (use --connect ENDPOINT)");
@@ -48,6 +53,26 @@ Options parse(int argc, char** argv, const std::string& program) {
   }
   if (o.endpoint.empty()) throw InputError("--connect", "missing: the coupler's endpoint");
   return o;
+}
+
+/// A fault to play, for the process tests only (tests/process/faults_test.cpp): the
+/// environment variable CGCOSIM_TEST_FAULT=ROLE:WHAT:N makes the service ROLE, at its N-th
+/// Advance, spin in a busy loop without answering (WHAT = hang) or answer with bytes that
+/// are no envelope (WHAT = garbage). Unset in every real run.
+struct TestFault {
+  std::string what;
+  long at = 0;  ///< the Advance it happens at (1 = the first); 0: none
+};
+
+TestFault test_fault(const std::string& role) {
+  const char* v = std::getenv("CGCOSIM_TEST_FAULT");
+  const std::string prefix = role + ":";
+  if (v == nullptr || std::string(v).rfind(prefix, 0) != 0) return {};
+  const std::string rest = std::string(v).substr(prefix.size());
+  const auto colon = rest.find(':');
+  if (colon == std::string::npos) return {};
+  log::warn("CGCOSIM_TEST_FAULT: will ", rest.substr(0, colon), " at Advance ", rest.substr(colon + 1));
+  return {rest.substr(0, colon), std::atol(rest.c_str() + colon + 1)};
 }
 
 std::string role_name(wire::Role r) {
@@ -108,7 +133,9 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
   };
 
   try {
-    socket = std::make_unique<ServiceSocket>(opt.endpoint, role);
+    LinkOptions link;
+    if (!opt.keys.empty()) link.curve = read_keys(opt.keys, role);
+    socket = std::make_unique<ServiceSocket>(opt.endpoint, role, link);
     Envelope hello;
     auto* h = hello.mutable_hello();
     h->set_role(handler.role());
@@ -121,6 +148,8 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     socket->send(hello);
     log::info("connected to ", opt.endpoint, ", waiting for Setup");
 
+    const TestFault fault = test_fault(role);
+    long advances = 0;
     Millis deadline(static_cast<long>(opt.timeout * 1000));
     bool set_up = false;
     Tick tick = 0;
@@ -133,6 +162,10 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
       }
       if (in.kind == Incoming::Kind::kPeerLost) {
         log::error("the coupler is gone (", in.detail, "); stopping");
+        return kExitRunFailed;
+      }
+      if (in.kind == Incoming::Kind::kRefused) {
+        log::error(in.detail, "; stopping");
         return kExitRunFailed;
       }
       if (in.kind == Incoming::Kind::kInvalid) {
@@ -167,6 +200,15 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
           Reply reply;
           timed([&] { handler.advance(tick, e.advance(), reply); });
           tick = until;
+          if (++advances == fault.at && fault.what == "hang") {
+            volatile bool spin = true;  // a volatile read each turn: a loop the compiler keeps
+            while (spin) {
+            }
+          }
+          if (advances == fault.at && fault.what == "garbage") {
+            socket->send_raw("\xff\xff\xff\xff not an envelope");
+            break;
+          }
           answer(reply, tick);
           break;
         }

@@ -186,11 +186,21 @@ std::string body_name(const Envelope& e) {
 
 // ---------------------------------------------------------------- coupler end
 
-CouplerSocket::CouplerSocket(const std::string& endpoint, const LinkOptions& options) {
+CouplerSocket::CouplerSocket(const std::string& requested, const LinkOptions& options) {
+  const std::string endpoint = loopback_by_default(requested);
+  require_keys_off_loopback(endpoint, options.curve, "--endpoint");
   socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::router);
   apply_options(*socket_, options);
   socket_->set(zmq::sockopt::router_mandatory, 1);
-  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_DISCONNECTED);
+  int events = ZMQ_EVENT_DISCONNECTED;
+  if (options.curve.enabled()) {
+    zap_ = std::make_unique<ZapHandler>(context(), options.curve.clients);  // before bind
+    socket_->set(zmq::sockopt::curve_server, 1);
+    socket_->set(zmq::sockopt::curve_secretkey, options.curve.secret_key);
+    socket_->set(zmq::sockopt::zap_domain, "cgcosim");
+    events |= ZMQ_EVENT_HANDSHAKE_FAILED_AUTH | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL;
+  }
+  monitor_ = attach_monitor(*socket_, events);
   try {
     socket_->bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -208,9 +218,25 @@ void close_monitored(std::unique_ptr<zmq::socket_t>& socket, std::unique_ptr<zmq
   monitor.reset();
   socket.reset();
 }
+
+/// Who a refused connection was: the ZAP handler's lines, or what the event says.
+std::string refusal(ZapHandler& zap, const MonitorEvent& ev) {
+  std::string all;
+  for (const std::string& r : zap.take_refusals()) all += (all.empty() ? "" : "; ") + r;
+  if (!all.empty()) return all;
+  if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL && ev.value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH)
+    return "a client without CURVE keys (plaintext)";
+  char code[16];
+  std::snprintf(code, sizeof code, "0x%x", static_cast<unsigned>(ev.value));
+  return std::string("a client whose CURVE handshake failed (ZMTP protocol error ") + code +
+         "; does it hold this coupler's public key?)";
+}
 }  // namespace
 
-CouplerSocket::~CouplerSocket() { close_monitored(socket_, monitor_); }
+CouplerSocket::~CouplerSocket() {
+  close_monitored(socket_, monitor_);
+  zap_.reset();
+}
 
 bool CouplerSocket::send(const std::string& peer, Envelope& envelope, std::span<const ArrayField> arrays) {
   const auto t0 = Clock::now();
@@ -246,6 +272,17 @@ Incoming CouplerSocket::receive(Millis deadline) {
           (void)socket_->recv(extra);
         }
         in.peer = id.to_string();
+        // (zmq_msg_gets: null where the transport has no such property, as inproc)
+        if (const char* a = zmq_msg_gets(body.handle(), "Peer-Address")) in.address = a;
+        if (zap_) {  // the ZAP handler named the role of the key this connection holds
+          const char* user = zmq_msg_gets(body.handle(), "User-Id");
+          if (user == nullptr || in.peer != user) {
+            in.kind = Incoming::Kind::kInvalid;
+            in.detail = "routing id '" + in.peer + "' on a connection holding the key of '" +
+                        (user ? user : "") + "'";
+            return in;
+          }
+        }
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
         peer_of_fd_[zmq_msg_get(body.handle(), ZMQ_SRCFD)] = in.peer;  // to name a drop
@@ -255,6 +292,11 @@ Incoming CouplerSocket::receive(Millis deadline) {
       }
       case Ready::kMonitor: {
         const MonitorEvent ev = read_event(*monitor_);
+        if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH || ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) {
+          in.kind = Incoming::Kind::kRefused;
+          in.detail = refusal(*zap_, ev);
+          return in;
+        }
         auto it = peer_of_fd_.find(ev.value);
         if (ev.event == ZMQ_EVENT_DISCONNECTED && it != peer_of_fd_.end()) {
           in.kind = Incoming::Kind::kPeerLost;
@@ -281,10 +323,18 @@ void CouplerSocket::forget(const std::string& peer) {
 
 ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& role,
                              const LinkOptions& options) {
+  require_keys_off_loopback(endpoint, options.curve, "--connect");
   socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::dealer);
   apply_options(*socket_, options);
   socket_->set(zmq::sockopt::routing_id, role);
-  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED);
+  if (options.curve.enabled()) {
+    socket_->set(zmq::sockopt::curve_serverkey, options.curve.server_key);
+    socket_->set(zmq::sockopt::curve_publickey, options.curve.public_key);
+    socket_->set(zmq::sockopt::curve_secretkey, options.curve.secret_key);
+  }
+  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED |
+                                          ZMQ_EVENT_HANDSHAKE_FAILED_AUTH |
+                                          ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL);
   try {
     socket_->connect(endpoint);
   } catch (const zmq::error_t& e) {
@@ -305,6 +355,10 @@ void ServiceSocket::send(Envelope& envelope, std::span<const ArrayField> arrays)
   stats_.encode_seconds += seconds_since(t0);
 }
 
+void ServiceSocket::send_raw(const std::string& bytes) {
+  socket_->send(zmq::buffer(bytes), zmq::send_flags::none);
+}
+
 Incoming ServiceSocket::receive(Millis deadline) {
   const auto end = Clock::now() + deadline;
   Incoming in;
@@ -320,6 +374,19 @@ Incoming ServiceSocket::receive(Millis deadline) {
       case Ready::kMonitor: {
         const MonitorEvent ev = read_event(*monitor_);
         if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
+        if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
+          in.kind = Incoming::Kind::kRefused;
+          in.detail = "the coupler refused this service's key (ZAP status " + std::to_string(ev.value) +
+                      "): it was not given this key's public half";
+          return in;
+        }
+        if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) {
+          in.kind = Incoming::Kind::kRefused;
+          in.detail = ev.value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH
+                          ? "the coupler and this service disagree on CURVE: one of them was given --keys, the other not"
+                          : "the CURVE handshake with the coupler failed: is coupler.pub the coupler's public key?";
+          return in;
+        }
         if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
           in.kind = Incoming::Kind::kPeerLost;
           in.detail = "connection to the coupler closed";

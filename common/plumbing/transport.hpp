@@ -3,9 +3,9 @@
 // socket; each service connects a DEALER whose routing id is its role ("dem", "fluid").
 // One protobuf Envelope per message. Every receive takes a deadline and returns a typed
 // outcome: a message, a timeout, a lost peer (its connection closed: the process died, or
-// ZeroMQ heartbeats gave up on a vanished host) or an invalid message (undecodable, wrong
-// protocol version, out-of-sequence). The same classes run over inproc:// endpoints in
-// unit tests.
+// ZeroMQ heartbeats gave up on a vanished or stopped peer), an invalid message (undecodable,
+// wrong protocol version, out-of-sequence) or a refused connection (CURVE, curve.hpp). The
+// same classes run over inproc:// endpoints in unit tests.
 #include <chrono>
 #include <map>
 #include <memory>
@@ -15,6 +15,7 @@
 
 #include "cgcosim.pb.h"
 #include "core/vec3.hpp"
+#include "plumbing/curve.hpp"
 #include "plumbing/heap.hpp"
 
 namespace zmq {
@@ -47,11 +48,14 @@ constexpr std::uint32_t kProtocolVersion = cgcosim::wire::PROTOCOL_VERSION_CURRE
 
 /// What a receive produced.
 struct Incoming {
-  enum class Kind { kMessage, kTimeout, kPeerLost, kInvalid };
+  /// kRefused: a connection that failed CURVE authentication (the coupler's side: a client
+  /// with an unknown key or none; a service's side: the coupler refused its key).
+  enum class Kind { kMessage, kTimeout, kPeerLost, kInvalid, kRefused };
   Kind kind = Kind::kTimeout;
   std::string peer;      ///< routing id of the sender (coupler side) or "coupler"
+  std::string address;   ///< the sender's IP address over tcp, "" over ipc (coupler side)
   Envelope envelope;     ///< valid when kind == kMessage
-  std::string detail;    ///< why, for kPeerLost and kInvalid
+  std::string detail;    ///< why, for kPeerLost, kInvalid and kRefused
 };
 
 
@@ -60,8 +64,11 @@ zmq::context_t& context();
 
 /// Transport options shared by both ends.
 struct LinkOptions {
-  Millis heartbeat_interval{1000};  ///< ZMTP heartbeat interval (tcp liveness)
-  Millis heartbeat_timeout{6000};   ///< a peer silent this long is dropped
+  /// ZMTP heartbeats, answered by ZeroMQ's I/O thread even while the process computes: a
+  /// peer that is gone, stopped (SIGSTOP) or cut off is dropped within interval + timeout.
+  Millis heartbeat_interval{500};
+  Millis heartbeat_timeout{2500};  ///< a peer silent this long is dropped (also the TTL)
+  CurveKeys curve;                 ///< empty: plaintext (loopback tcp, ipc, inproc only)
 };
 
 /// Counts the bytes and time spent moving messages (for summary.json).
@@ -82,6 +89,8 @@ class CouplerSocket {
 
   /// The bound endpoint (for tcp://host:0, with the port the system chose).
   const std::string& endpoint() const { return endpoint_; }
+  /// True when clients must authenticate with CURVE.
+  bool secure() const { return zap_ != nullptr; }
 
   /// Sends to `peer`, stamping protocol version and this link's next sequence number,
   /// with `arrays` written into the envelope's body. Returns false when the peer is not
@@ -97,6 +106,7 @@ class CouplerSocket {
   const TrafficStats& stats() const { return stats_; }
 
  private:
+  std::unique_ptr<ZapHandler> zap_;  ///< before the socket: it must outlive it
   std::unique_ptr<zmq::socket_t> socket_, monitor_;
   std::string endpoint_;
   std::map<std::string, std::uint64_t> sent_, received_;  ///< last sequence per peer
@@ -119,6 +129,9 @@ class ServiceSocket {
 
   /// Waits up to `deadline` for the coupler's next message, or for its connection to drop.
   Incoming receive(Millis deadline);
+
+  /// Sends `bytes` as they are, as one frame: no envelope (the fault tests send garbage).
+  void send_raw(const std::string& bytes);
 
   const TrafficStats& stats() const { return stats_; }
 

@@ -1,9 +1,14 @@
 #include "app/links.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <fstream>
 #include <map>
+#include <thread>
 
 #include "app/link_messages.hpp"
 #include "core/log.hpp"
@@ -20,6 +25,21 @@ namespace {
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// The deadline of an answer (docs/PROTOCOL.md, Deadlines): kDeadlineFactor times the
+/// longest step the service has taken so far, at least kDeadlineFloor, at most
+/// run.step_timeout; run.step_timeout until it has answered one step.
+constexpr double kDeadlineFloor = 3.0;  // [s]
+constexpr double kDeadlineFactor = 10.0;
+
+/// The state letter of process `pid` in /proc (R, S, D, T, t, Z...); 0 when there is none.
+char process_state(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return 0;
+  const auto paren = stat.rfind(')');  // the name may hold spaces and parentheses
+  return paren == std::string::npos || paren + 2 >= stat.size() ? 0 : stat[paren + 2];
 }
 
 /// The capabilities of `hello` that start with `prefix`, without it.
@@ -44,10 +64,22 @@ struct Peer {
   LinkCosts costs;
   std::size_t count = 0;       ///< particles (dem) or cells (fluid) of its arrays
   std::deque<Envelope> early;  ///< its answers that came while another was awaited
+  bool local = false;          ///< on this host (same host name, over ipc or loopback)
+  bool asking = false;         ///< a Setup or Advance it has not answered yet
+  bool asked_step = false;     ///< ... and it was an Advance
+  Clock::time_point asked;     ///< when it was sent
+  double longest = 0.0;        ///< its longest answer to an Advance so far [s]
 };
 
 struct Links::Impl {
-  Impl(const std::string& endpoint, double timeout) : socket(endpoint), step_timeout(timeout) {}
+  Impl(const std::string& endpoint, double timeout, const std::string& keys_dir)
+      : socket(endpoint, link_options(keys_dir)), step_timeout(timeout) {}
+
+  static plumbing::LinkOptions link_options(const std::string& keys_dir) {
+    plumbing::LinkOptions o;
+    if (!keys_dir.empty()) o.curve = plumbing::read_keys(keys_dir, "coupler");
+    return o;
+  }
 
   plumbing::CouplerSocket socket;
   double step_timeout;
@@ -74,6 +106,50 @@ struct Links::Impl {
 
   void send(Peer& p, Envelope& e, std::span<const plumbing::ArrayField> arrays = {}) {
     if (!socket.send(p.name, e, arrays)) throw ServiceFailure(describe(p) + " is not connected");
+    if (e.has_setup() || e.has_advance()) {
+      p.asking = true;
+      p.asked_step = e.has_advance();
+      p.asked = Clock::now();
+    }
+  }
+
+  /// `p` has answered: its step time counts towards its deadline.
+  void answered(Peer& p) {
+    if (!p.asking) return;
+    if (p.asked_step) p.longest = std::max(p.longest, since(p.asked));
+    p.asking = false;
+  }
+
+  /// How long `p` may take to answer what it was asked.
+  double deadline(const Peer& p) const {
+    if (!p.asked_step || p.longest <= 0.0) return step_timeout;
+    return std::min(step_timeout, std::max(kDeadlineFloor, kDeadlineFactor * p.longest));
+  }
+
+  /// What became of `p`, whose connection has closed or whose heartbeats stopped: on this
+  /// host its process tells (gone or a zombie: it died; stopped; alive but silent).
+  std::string fate(const Peer& p) const {
+    if (!p.local || p.hello.pid() <= 0)
+      return "vanished: its connection closed or its heartbeats stopped (" +
+             std::string(p.local ? "no pid" : "on another host, so whether it died is not known here") + ")";
+    // The kernel closes a dying process's sockets a moment before it becomes a zombie.
+    for (int i = 0; i < 50; ++i) {
+      const char s = process_state(static_cast<int>(p.hello.pid()));
+      if (s == 0 || s == 'Z' || s == 'X') return "died";
+      if (s == 'T' || s == 't')
+        return "stopped answering: its heartbeats timed out and the process is stopped (SIGSTOP or a debugger)";
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return "stopped answering: its heartbeats timed out, the process still exists";
+  }
+
+  /// Whether `p`'s process is still there, for messages about a missed deadline.
+  std::string alive_or_not(const Peer& p) const {
+    if (!p.local || p.hello.pid() <= 0) return "";
+    const char s = process_state(static_cast<int>(p.hello.pid()));
+    if (s == 0 || s == 'Z') return "; the process is gone";
+    if (s == 'T' || s == 't') return "; the process is stopped";
+    return "; the process is alive (state " + std::string(1, s) + ")";
   }
 
   void send_advance(Peer& p, Tick from, Tick until, bool with_angular_velocity = false, bool hold = false) {
@@ -109,25 +185,38 @@ struct Links::Impl {
       return check(taken);
     }
     const auto t0 = Clock::now();
-    const auto deadline = plumbing::Millis(static_cast<long>(step_timeout * 1000.0));
+    const double limit = deadline(p);
+    const auto end = (p.asking ? p.asked : t0) + std::chrono::duration_cast<Clock::duration>(
+                                                      std::chrono::duration<double>(limit));
     for (;;) {
-      incoming = socket.receive(deadline -
-                                std::chrono::duration_cast<plumbing::Millis>(Clock::now() - t0));
+      incoming = socket.receive(std::max(plumbing::Millis(0),
+                                         std::chrono::duration_cast<plumbing::Millis>(end - Clock::now())));
       switch (incoming.kind) {
-        case Incoming::Kind::kTimeout:
-          throw ServiceFailure("no answer from " + describe(p) + " for " +
-                               std::to_string(step_timeout) + " s (run.step_timeout) at " +
-                               when(at) + ": it hangs or is far too slow");
-        case Incoming::Kind::kPeerLost:
-          throw ServiceFailure(describe(peer(incoming.peer)) + " vanished (" + incoming.detail +
-                               ") at " + when(tick));
+        case Incoming::Kind::kTimeout: {
+          const std::string why =
+              limit < step_timeout
+                  ? " (the deadline: " + std::to_string(kDeadlineFactor).substr(0, 4) + " x its longest step so far, " +
+                        std::to_string(p.longest) + " s, at least " + std::to_string(kDeadlineFloor).substr(0, 3) +
+                        " s)"
+                  : " (run.step_timeout)";
+          throw ServiceFailure(describe(p) + " stopped answering: no answer for " + std::to_string(limit) + " s" +
+                               why + " at " + when(at) + alive_or_not(p));
+        }
+        case Incoming::Kind::kPeerLost: {
+          const Peer& lost = peer(incoming.peer);
+          throw ServiceFailure(describe(lost) + " " + fate(lost) + " at " + when(tick));
+        }
         case Incoming::Kind::kInvalid:
           throw ServiceFailure("invalid message from " + describe(peer(incoming.peer)) + ": " +
                                incoming.detail);
+        case Incoming::Kind::kRefused:  // a stranger: the run goes on
+          log::warn("refused a connection to ", socket.endpoint(), ": ", incoming.detail);
+          continue;
         case Incoming::Kind::kMessage:
           break;
       }
       Peer& from = peer(incoming.peer);
+      answered(from);
       if (incoming.envelope.has_error()) failed(from, incoming.envelope.error());
       if (&from != &p) {  // the other service answered first: keep it for later
         from.early.push_back(std::move(incoming.envelope));
@@ -139,8 +228,8 @@ struct Links::Impl {
   }
 };
 
-Links::Links(const std::string& endpoint, double step_timeout)
-    : impl_(std::make_unique<Impl>(endpoint, step_timeout)) {}
+Links::Links(const std::string& endpoint, double step_timeout, const std::string& keys_dir)
+    : impl_(std::make_unique<Impl>(endpoint, step_timeout, keys_dir)) {}
 
 Links::~Links() = default;
 
@@ -170,6 +259,16 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
     }
     if (in.kind == Incoming::Kind::kPeerLost)
       throw ServiceFailure(in.peer + " disconnected during the handshake");
+    if (in.kind == Incoming::Kind::kRefused) {
+      // While services are awaited, a refused client is almost surely one of them holding
+      // the wrong key (or none): say so now rather than after run.connect_timeout.
+      std::string who;
+      if (m.dem.needed && !m.dem.connected) who += "dem_service";
+      if (m.fluid.needed && !m.fluid.connected) who += std::string(who.empty() ? "" : " or ") + "fluid_service";
+      throw ServiceFailure("refused " + in.detail + " at " + m.socket.endpoint() + " (" + who +
+                           " with the wrong key?); the run needs every service to hold the key whose public half "
+                           "the coupler was given (--keys, scripts/keys)");
+    }
     auto refuse = [&](const std::string& why) {
       Envelope err;
       err.mutable_error()->set_role(wire::ROLE_COUPLER);
@@ -189,6 +288,9 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
     if (p.connected) refuse("a second " + m.describe(p) + " connected");
     p.connected = true;
     p.hello = h;
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    p.local = h.host() == host && (in.address.empty() || plumbing::is_loopback_host(in.address));
     if (!h.program().empty())
       p.who += " (" + h.program() + ", pid " + std::to_string(h.pid()) + " on " + h.host() + ")";
     log::info(m.describe(p), " connected");

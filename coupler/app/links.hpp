@@ -66,8 +66,9 @@ class FluidLink final : public FluidPeer {
 /// The coupler's socket and its two links.
 class Links {
  public:
-  /// Binds `endpoint`; `step_timeout` [s] is the longest wait for one answer.
-  Links(const std::string& endpoint, double step_timeout);
+  /// Binds `endpoint`, with CURVE when `keys_dir` is not empty (plumbing::read_keys);
+  /// `step_timeout` [s] is the longest wait for one answer (see Impl::deadline).
+  Links(const std::string& endpoint, double step_timeout, const std::string& keys_dir = "");
   ~Links();
   Links(const Links&) = delete;
   Links& operator=(const Links&) = delete;

@@ -12,9 +12,10 @@
 
 namespace cgc::coupler {
 
-Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint)
+Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::string keys_dir)
     : scene_(std::move(scene)),
       endpoint_(std::move(endpoint)),
+      keys_dir_(std::move(keys_dir)),
       recorder_(scene_, std::move(out_dir)) {}
 
 Orchestrator::~Orchestrator() = default;
@@ -112,7 +113,7 @@ int Orchestrator::run() {
   RunReport report;
   try {
     recorder_.start();
-    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout);
+    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout, keys_dir_);
     log::info("listening on ", links_->endpoint());
     links_->handshake(scene_, scene_.run.connect_timeout);
     set_up();

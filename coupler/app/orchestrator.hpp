@@ -23,8 +23,9 @@ class CouplingScheme;
 
 class Orchestrator {
  public:
-  /// `out_dir` receives run.h5 and summary.json; `endpoint` is where services connect.
-  Orchestrator(Scene scene, std::string out_dir, std::string endpoint);
+  /// `out_dir` receives run.h5 and summary.json; `endpoint` is where services connect;
+  /// `keys_dir`, when not empty, holds the CURVE keys the services must present.
+  Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::string keys_dir = "");
   ~Orchestrator();
 
   /// Runs the scene to its end. Returns the exit code: 0 done, 1 failed, 2 bad input
@@ -41,7 +42,7 @@ class Orchestrator {
   void account_gas();
 
   Scene scene_;
-  std::string endpoint_;
+  std::string endpoint_, keys_dir_;
   Recorder recorder_;
   CouplerState state_;
   TimeBase time_;

@@ -217,3 +217,111 @@ TEST(Arrays, EveryKindOfNonFiniteValueIsFoundAnywhereInALongArray) {
 
 }  // namespace
 }  // namespace cgc::plumbing
+
+// CURVE (curve.hpp) over real tcp sockets on loopback: the coupler admits the services
+// whose public keys it was given, under the role of their key, and refuses any other key,
+// a client without keys and plaintext tcp off loopback.
+namespace cgc::plumbing {
+namespace {
+
+struct Pair {
+  std::string pub, secret;
+};
+
+Pair key_pair() {
+  char pub[41], secret[41];
+  EXPECT_EQ(zmq_curve_keypair(pub, secret), 0);
+  return {pub, secret};
+}
+
+struct Keys {
+  Pair coupler = key_pair(), dem = key_pair(), fluid = key_pair();
+  LinkOptions coupler_side() const {
+    LinkOptions o;
+    o.curve.secret_key = coupler.secret;
+    o.curve.public_key = coupler.pub;
+    o.curve.clients = {{"dem", dem.pub}, {"fluid", fluid.pub}};
+    return o;
+  }
+  LinkOptions service_side(const Pair& own) const {
+    LinkOptions o;
+    o.curve.secret_key = own.secret;
+    o.curve.public_key = own.pub;
+    o.curve.server_key = coupler.pub;
+    return o;
+  }
+};
+
+Incoming hello_from(CouplerSocket& coupler, ServiceSocket& service) {
+  Envelope hello;
+  hello.mutable_hello();
+  service.send(hello);
+  return coupler.receive(Millis(5000));
+}
+
+TEST(Curve, AdmitsTheKeysGivenAndTheirRoles) {
+  ASSERT_TRUE(zmq_has("curve"));
+  const Keys k;
+  CouplerSocket coupler("tcp://127.0.0.1:*", k.coupler_side());
+  EXPECT_TRUE(coupler.secure());
+  ServiceSocket dem(coupler.endpoint(), "dem", k.service_side(k.dem));
+  const Incoming in = hello_from(coupler, dem);
+  ASSERT_EQ(in.kind, Incoming::Kind::kMessage) << in.detail;
+  EXPECT_EQ(in.peer, "dem");
+  EXPECT_EQ(in.address, "127.0.0.1");
+  Envelope reply;
+  reply.mutable_shutdown()->set_reason("encrypted both ways");
+  ASSERT_TRUE(coupler.send("dem", reply));
+  const Incoming back = dem.receive(Millis(5000));
+  ASSERT_EQ(back.kind, Incoming::Kind::kMessage) << back.detail;
+  EXPECT_EQ(back.envelope.shutdown().reason(), "encrypted both ways");
+}
+
+TEST(Curve, AKeyOfAnotherRoleIsInvalid) {
+  const Keys k;
+  CouplerSocket coupler("tcp://127.0.0.1:*", k.coupler_side());
+  ServiceSocket impostor(coupler.endpoint(), "dem", k.service_side(k.fluid));  // fluid's key, dem's name
+  const Incoming in = hello_from(coupler, impostor);
+  ASSERT_EQ(in.kind, Incoming::Kind::kInvalid);
+  EXPECT_NE(in.detail.find("key of 'fluid'"), std::string::npos) << in.detail;
+}
+
+TEST(Curve, AnUnknownKeyIsRefusedAndNamed) {
+  const Keys k;
+  CouplerSocket coupler("tcp://127.0.0.1:*", k.coupler_side());
+  const Pair stranger = key_pair();
+  ServiceSocket dem(coupler.endpoint(), "dem", k.service_side(stranger));
+  const Incoming in = hello_from(coupler, dem);
+  ASSERT_EQ(in.kind, Incoming::Kind::kRefused) << in.detail;
+  EXPECT_NE(in.detail.find(stranger.pub), std::string::npos) << in.detail;
+  EXPECT_NE(in.detail.find("127.0.0.1"), std::string::npos) << in.detail;
+  // The service hears that its key was refused.
+  EXPECT_EQ(dem.receive(Millis(5000)).kind, Incoming::Kind::kRefused);
+}
+
+TEST(Curve, AClientWithoutKeysIsRefused) {
+  const Keys k;
+  CouplerSocket coupler("tcp://127.0.0.1:*", k.coupler_side());
+  ServiceSocket dem(coupler.endpoint(), "dem");
+  const Incoming in = hello_from(coupler, dem);
+  ASSERT_EQ(in.kind, Incoming::Kind::kRefused) << in.detail;
+  EXPECT_NE(in.detail.find("without CURVE"), std::string::npos) << in.detail;
+}
+
+TEST(Curve, PlaintextTcpOffLoopbackIsRefusedOnBothEnds) {
+  EXPECT_THROW(CouplerSocket("tcp://0.0.0.0:*"), InputError);
+  EXPECT_THROW(CouplerSocket("tcp://*:*"), InputError);
+  EXPECT_THROW(ServiceSocket("tcp://192.0.2.1:5555", "dem"), InputError);
+  EXPECT_FALSE(is_network_endpoint("tcp://127.0.0.1:5555"));
+  EXPECT_FALSE(is_network_endpoint("tcp://localhost:5555"));
+  EXPECT_FALSE(is_network_endpoint("tcp://[::1]:5555"));
+  EXPECT_FALSE(is_network_endpoint("ipc:///tmp/x.sock"));
+  EXPECT_TRUE(is_network_endpoint("tcp://10.213.1.1:5555"));
+  EXPECT_EQ(loopback_by_default("tcp://:5555"), "tcp://127.0.0.1:5555");
+  // With keys, any address is allowed.
+  const Keys k;
+  EXPECT_NO_THROW(CouplerSocket("tcp://0.0.0.0:*", k.coupler_side()));
+}
+
+}  // namespace
+}  // namespace cgc::plumbing
