@@ -56,12 +56,12 @@ Options parse(int argc, char** argv, const std::string& program) {
 }
 
 /// A fault to play, for the process tests only (tests/process/faults_test.cpp): the
-/// environment variable CGCOSIM_TEST_FAULT=ROLE:WHAT:N makes the service ROLE, at its N-th
-/// Advance, spin in a busy loop without answering (WHAT = hang) or answer with bytes that
-/// are no envelope (WHAT = garbage). Unset in every real run.
+/// environment variable CGCOSIM_TEST_FAULT=ROLE:WHAT:FILE makes the service ROLE, at the
+/// first Advance after FILE appears, spin in a busy loop without answering (WHAT = hang)
+/// or answer with bytes that are no envelope (WHAT = garbage). Unset in every real run.
 struct TestFault {
-  std::string what;
-  long at = 0;  ///< the Advance it happens at (1 = the first); 0: none
+  std::string what, trigger;
+  bool now() const { return !trigger.empty() && access(trigger.c_str(), F_OK) == 0; }
 };
 
 TestFault test_fault(const std::string& role) {
@@ -71,8 +71,8 @@ TestFault test_fault(const std::string& role) {
   const std::string rest = std::string(v).substr(prefix.size());
   const auto colon = rest.find(':');
   if (colon == std::string::npos) return {};
-  log::warn("CGCOSIM_TEST_FAULT: will ", rest.substr(0, colon), " at Advance ", rest.substr(colon + 1));
-  return {rest.substr(0, colon), std::atol(rest.c_str() + colon + 1)};
+  log::warn("CGCOSIM_TEST_FAULT: will ", rest.substr(0, colon), " once ", rest.substr(colon + 1), " exists");
+  return {rest.substr(0, colon), rest.substr(colon + 1)};
 }
 
 std::string role_name(wire::Role r) {
@@ -149,7 +149,6 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     log::info("connected to ", opt.endpoint, ", waiting for Setup");
 
     const TestFault fault = test_fault(role);
-    long advances = 0;
     Millis deadline(static_cast<long>(opt.timeout * 1000));
     bool set_up = false;
     Tick tick = 0;
@@ -200,12 +199,12 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
           Reply reply;
           timed([&] { handler.advance(tick, e.advance(), reply); });
           tick = until;
-          if (++advances == fault.at && fault.what == "hang") {
+          if (fault.what == "hang" && fault.now()) {
             volatile bool spin = true;  // a volatile read each turn: a loop the compiler keeps
             while (spin) {
             }
           }
-          if (advances == fault.at && fault.what == "garbage") {
+          if (fault.what == "garbage" && fault.now()) {
             socket->send_raw("\xff\xff\xff\xff not an envelope");
             break;
           }

@@ -389,7 +389,7 @@ Incoming ServiceSocket::receive(Millis deadline) {
         }
         if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
           in.kind = Incoming::Kind::kPeerLost;
-          in.detail = "connection to the coupler closed";
+          in.detail = "its connection closed or its heartbeats stopped";
           return in;
         }
         continue;

@@ -105,7 +105,10 @@ struct Links::Impl {
   }
 
   void send(Peer& p, Envelope& e, std::span<const plumbing::ArrayField> arrays = {}) {
-    if (!socket.send(p.name, e, arrays)) throw ServiceFailure(describe(p) + " is not connected");
+    if (!socket.send(p.name, e, arrays)) {  // gone before its socket's events said so
+      if (!p.connected) throw ServiceFailure(describe(p) + " is not connected");
+      throw ServiceFailure(describe(p) + " " + fate(p) + " at " + when(tick));
+    }
     if (e.has_setup() || e.has_advance()) {
       p.asking = true;
       p.asked_step = e.has_advance();
@@ -290,7 +293,8 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
     p.hello = h;
     char host[256] = {};
     gethostname(host, sizeof host - 1);
-    p.local = h.host() == host && (in.address.empty() || plumbing::is_loopback_host(in.address));
+    p.local = h.host() == host && (m.socket.endpoint().rfind("ipc://", 0) == 0 ||
+                                   plumbing::is_loopback_host(in.address));
     if (!h.program().empty())
       p.who += " (" + h.program() + ", pid " + std::to_string(h.pid()) + " on " + h.host() + ")";
     log::info(m.describe(p), " connected");

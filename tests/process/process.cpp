@@ -1,7 +1,10 @@
 #include "process.hpp"
 
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,11 +54,31 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-BackgroundRun::BackgroundRun(const std::string& args, const std::string& log_path) {
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+int free_tcp_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+    close(fd);
+    return 0;
+  }
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+BackgroundRun::BackgroundRun(const std::string& args, const std::string& log_path, bool whole_command) {
   pid_ = fork();
   if (pid_ == 0) {
     setpgid(0, 0);
-    const std::string cmd = run_script() + " " + args + " >'" + log_path + "' 2>&1";
+    const std::string cmd = (whole_command ? args : run_script() + " " + args) + " >'" + log_path + "' 2>&1";
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }

@@ -28,15 +28,22 @@ std::string fresh_dir(const std::string& name);
 
 /// Reads a whole file ("" when missing).
 std::string read_file(const std::string& path);
+/// Writes `text` to `path` (replacing it).
+void write_file(const std::string& path, const std::string& text);
+
+/// A tcp port on 127.0.0.1 that nothing listens on now.
+int free_tcp_port();
 
 /// The number after `"key": ` in a summary.json text, searched after `"object": ` when
 /// `object` is given (the first match; NaN when missing). A minimal reader of the test's own.
 double json_number(const std::string& json, const std::string& key, const std::string& object = "");
 
-/// scripts/run started in the background (its own process group).
+/// scripts/run started in the background (its own process group); with `whole_command`,
+/// `args` is the whole shell command instead (e.g. "exec .../dem_service --connect ...",
+/// whose pid() is then the program's).
 class BackgroundRun {
  public:
-  BackgroundRun(const std::string& args, const std::string& log_path);
+  BackgroundRun(const std::string& args, const std::string& log_path, bool whole_command = false);
   ~BackgroundRun();
   /// Waits up to `seconds` for it to end; returns the exit code, or -1 if still running.
   int wait(double seconds);
