@@ -163,7 +163,7 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
         log::error("the coupler is gone (", in.detail, "); stopping");
         return kExitRunFailed;
       }
-      if (in.kind == Incoming::Kind::kRefused) {
+      if (in.kind == Incoming::Kind::kRefused) {  // ZeroMQ does not try again
         log::error(in.detail, "; stopping");
         return kExitRunFailed;
       }

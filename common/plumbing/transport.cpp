@@ -198,7 +198,8 @@ CouplerSocket::CouplerSocket(const std::string& requested, const LinkOptions& op
     socket_->set(zmq::sockopt::curve_server, 1);
     socket_->set(zmq::sockopt::curve_secretkey, options.curve.secret_key);
     socket_->set(zmq::sockopt::zap_domain, "cgcosim");
-    events |= ZMQ_EVENT_HANDSHAKE_FAILED_AUTH | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL;
+    events |= ZMQ_EVENT_HANDSHAKE_FAILED_AUTH | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+              ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL;
   }
   monitor_ = attach_monitor(*socket_, events);
   try {
@@ -226,6 +227,10 @@ std::string refusal(ZapHandler& zap, const MonitorEvent& ev) {
   if (!all.empty()) return all;
   if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL && ev.value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH)
     return "a client without CURVE keys (plaintext)";
+  // A plaintext client that saw the mismatch first and hung up; or anything else that
+  // connected and closed before its handshake was done.
+  if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL)
+    return "a client that broke off its handshake (one without CURVE keys?)";
   char code[16];
   std::snprintf(code, sizeof code, "0x%x", static_cast<unsigned>(ev.value));
   return std::string("a client whose CURVE handshake failed (ZMTP protocol error ") + code +
@@ -292,7 +297,8 @@ Incoming CouplerSocket::receive(Millis deadline) {
       }
       case Ready::kMonitor: {
         const MonitorEvent ev = read_event(*monitor_);
-        if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH || ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) {
+        if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH || ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL ||
+            ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL) {
           in.kind = Incoming::Kind::kRefused;
           in.detail = refusal(*zap_, ev);
           return in;
@@ -332,7 +338,7 @@ ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& rol
     socket_->set(zmq::sockopt::curve_publickey, options.curve.public_key);
     socket_->set(zmq::sockopt::curve_secretkey, options.curve.secret_key);
   }
-  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED |
+  monitor_ = attach_monitor(*socket_, ZMQ_EVENT_HANDSHAKE_SUCCEEDED | ZMQ_EVENT_DISCONNECTED |
                                           ZMQ_EVENT_HANDSHAKE_FAILED_AUTH |
                                           ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL);
   try {
@@ -373,7 +379,8 @@ Incoming ServiceSocket::receive(Millis deadline) {
       }
       case Ready::kMonitor: {
         const MonitorEvent ev = read_event(*monitor_);
-        if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
+        // (a connection whose handshake failed was never the coupler's link)
+        if (ev.event == ZMQ_EVENT_HANDSHAKE_SUCCEEDED) connected_once_ = true;
         if (ev.event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
           in.kind = Incoming::Kind::kRefused;
           in.detail = "the coupler refused this service's key (ZAP status " + std::to_string(ev.value) +
