@@ -42,3 +42,5 @@ add_test(NAME study_metrics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME stability_classify COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stability_classify.py)
 add_test(NAME study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study.py)
 set_tests_properties(study PROPERTIES ENVIRONMENT "BUILD_DIR=${PROJECT_BINARY_DIR}" LABELS process RUN_SERIAL TRUE)
+# compose/: docker-compose config of the three containers (tests/scripts/test_compose.sh).
+add_test(NAME compose_config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_compose.sh)
