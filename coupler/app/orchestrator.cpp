@@ -30,9 +30,11 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 
 void request_stop(int signal) { stop_signal = signal; }
 
-Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::optional<Checkpoint> resume)
+Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::string keys_dir,
+                           std::optional<Checkpoint> resume)
     : scene_(std::move(scene)),
       endpoint_(std::move(endpoint)),
+      keys_dir_(std::move(keys_dir)),
       recorder_(scene_, std::move(out_dir)),
       resume_(std::move(resume)) {}
 
@@ -196,7 +198,7 @@ int Orchestrator::run() {
     } else {
       recorder_.start();
     }
-    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout);
+    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout, keys_dir_);
     log::info("listening on ", links_->endpoint());
     links_->handshake(scene_, scene_.run.connect_timeout);
     const bool checkpoints = links_->checkpoints();

@@ -31,8 +31,9 @@ void request_stop(int signal);
 class Orchestrator {
  public:
   /// `out_dir` receives run.h5 and summary.json; `endpoint` is where services connect;
+  /// `keys_dir`, when not empty, holds the CURVE keys the services must present;
   /// `resume`: the checkpoint (read_checkpoint) this run continues.
-  Orchestrator(Scene scene, std::string out_dir, std::string endpoint,
+  Orchestrator(Scene scene, std::string out_dir, std::string endpoint, std::string keys_dir = "",
                std::optional<Checkpoint> resume = std::nullopt);
   ~Orchestrator();
 
@@ -54,7 +55,7 @@ class Orchestrator {
   void write_checkpoint(RunReport& report);
 
   Scene scene_;
-  std::string endpoint_;
+  std::string endpoint_, keys_dir_;
   Recorder recorder_;
   CouplerState state_;
   TimeBase time_;
