@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -157,6 +158,8 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
     const TestFault fault = test_fault(role);
     Millis deadline(static_cast<long>(opt.timeout * 1000));
     bool set_up = false;
+    std::string restore_image;     // the parts of a Restore so far
+    std::uint32_t restore_parts = 0;
     Tick tick = 0;
     for (;;) {
       Incoming in = socket->receive(deadline);
@@ -223,22 +226,37 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
           if (e.sim_tick() != tick)
             throw RunError("Checkpoint at tick " + std::to_string(e.sim_tick()) + ", but this service is at tick " +
                            std::to_string(tick));
-          Envelope reply;
-          reply.set_sim_tick(tick);
-          reply.mutable_checkpoint_state()->set_format(format);
-          reply.mutable_checkpoint_state()->set_state(handler.checkpoint());
-          socket->send(reply);
-          log::info("checkpoint at tick ", tick, " (", reply.checkpoint_state().state().size(), " bytes)");
+          const std::string image = handler.checkpoint();
+          const std::size_t parts = std::max<std::size_t>(1, (image.size() + kImagePart - 1) / kImagePart);
+          for (std::size_t k = 0; k < parts; ++k) {
+            Envelope reply;
+            reply.set_sim_tick(tick);
+            wire::CheckpointState* c = reply.mutable_checkpoint_state();
+            c->set_format(format);
+            c->set_state(image.substr(k * kImagePart, kImagePart));
+            c->set_part(static_cast<std::uint32_t>(k));
+            c->set_parts(static_cast<std::uint32_t>(parts));
+            socket->send(reply);
+          }
+          log::info("checkpoint at tick ", tick, " (", image.size(), " bytes in ", parts, " parts)");
           break;
         }
         case Envelope::kRestore: {
+          const wire::Restore& r = e.restore();
           if (!set_up || tick != 0) throw RunError("Restore must follow Setup, before any Advance");
-          if (e.restore().format() != format)
-            throw RunError("a checkpoint of layout '" + e.restore().format() + "', but " + handler.program() +
-                           " reads '" + format + "'");
+          if (r.format() != format)
+            throw RunError("a checkpoint of layout '" + r.format() + "', but " + handler.program() + " reads '" +
+                           format + "'");
           if (e.sim_tick() < 0) throw RunError("Restore at a negative tick");
+          if (r.parts() == 0 || r.part() != restore_parts || r.part() >= r.parts())
+            throw RunError("Restore part " + std::to_string(r.part()) + " of " + std::to_string(r.parts()) +
+                           ", expected part " + std::to_string(restore_parts));
+          restore_image += r.state();
+          if (++restore_parts < r.parts()) break;  // more to come
           Reply reply;
-          timed([&] { handler.restore(e.restore().state(), reply); });
+          timed([&] { handler.restore(restore_image, reply); });
+          restore_image.clear();
+          restore_image.shrink_to_fit();
           tick = e.sim_tick();
           log::info("restored the checkpoint at tick ", tick);
           answer(reply, tick);

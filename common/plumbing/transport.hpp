@@ -46,6 +46,11 @@ struct ArrayField {
 /// The protocol version this build speaks.
 constexpr std::uint32_t kProtocolVersion = cgcosim::wire::PROTOCOL_VERSION_CURRENT;
 
+/// The largest part of a checkpoint image in one message (CheckpointState, Restore): a
+/// message arriving in many parts keeps the link's heartbeats flowing, and none outgrows
+/// protobuf's 2 GB.
+constexpr std::size_t kImagePart = std::size_t{4} << 20;
+
 /// What a receive produced.
 struct Incoming {
   /// kRefused: a connection that failed CURVE authentication (the coupler's side: a client

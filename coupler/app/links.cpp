@@ -184,21 +184,42 @@ struct Links::Impl {
     Envelope e;
     e.set_sim_tick(at);
     e.mutable_checkpoint();
+    tick = at;
     send(p, e);
   }
 
+  /// The image in its parts (CheckpointState.part, parts), joined.
   ServiceImage await_image(Peer& p, Tick at) {
-    const Envelope& e = await(p, Envelope::kCheckpointState, at);
-    return {e.checkpoint_state().format(), e.checkpoint_state().state()};
+    ServiceImage image;
+    for (std::uint32_t k = 0, parts = 1; k < parts; ++k) {
+      const wire::CheckpointState& c = await(p, Envelope::kCheckpointState, at).checkpoint_state();
+      if (k == 0) {
+        parts = c.parts();
+        image.format = c.format();
+      }
+      if (c.part() != k || c.parts() != parts || parts == 0 || c.format() != image.format)
+        throw ServiceFailure(describe(p) + " sent checkpoint part " + std::to_string(c.part()) + " of " +
+                             std::to_string(c.parts()) + ", expected part " + std::to_string(k) + " of " +
+                             std::to_string(parts));
+      image.state += c.state();
+    }
+    return image;
   }
 
   void send_restore(Peer& p, Tick at, const ServiceImage& image) {
-    Envelope e;
-    e.set_sim_tick(at);
-    e.mutable_restore()->set_format(image.format);
-    e.mutable_restore()->set_state(image.state);
+    const std::size_t n = image.state.size();
+    const std::size_t parts = std::max<std::size_t>(1, (n + plumbing::kImagePart - 1) / plumbing::kImagePart);
     tick = at;
-    send(p, e);
+    for (std::size_t k = 0; k < parts; ++k) {
+      Envelope e;
+      e.set_sim_tick(at);
+      wire::Restore* r = e.mutable_restore();
+      r->set_format(image.format);
+      r->set_state(image.state.substr(k * plumbing::kImagePart, plumbing::kImagePart));
+      r->set_part(static_cast<std::uint32_t>(k));
+      r->set_parts(static_cast<std::uint32_t>(parts));
+      send(p, e);
+    }
   }
 
   /// Waits for `p`'s answer of kind `body` stamped `at`, keeping the other service's

@@ -173,7 +173,7 @@ def serve(endpoint, wire, timeout_s):
     hello.hello.capabilities.append("model:plug_flow")
     hello.hello.capabilities.append("checkpoint")
     link.send(hello)
-    model, tick, tick_seconds, held = None, 0, 0.0, None
+    model, tick, tick_seconds, held, restoring = None, 0, 0.0, None, []
 
     def answer(until):
         e = wire.Envelope()
@@ -215,17 +215,26 @@ def serve(endpoint, wire, timeout_s):
             elif body == "checkpoint":  # between two steps: the state, opaque to the coupler
                 if e.sim_tick != tick:
                     raise RuntimeError(f"Checkpoint at tick {e.sim_tick}, but this service is at {tick}")
-                c = wire.Envelope()
-                c.sim_tick = tick
-                c.checkpoint_state.format = CHECKPOINT_FORMAT
-                c.checkpoint_state.state = model.checkpoint()
-                link.send(c)
+                image, part = model.checkpoint(), 4 << 20  # in parts of at most 4 MiB
+                parts = max(1, -(-len(image) // part))
+                for k in range(parts):
+                    c = wire.Envelope()
+                    c.sim_tick = tick
+                    c.checkpoint_state.format = CHECKPOINT_FORMAT
+                    c.checkpoint_state.state = image[k * part:(k + 1) * part]
+                    c.checkpoint_state.part, c.checkpoint_state.parts = k, parts
+                    link.send(c)
             elif body == "restore":  # after Setup: go on from a checkpoint of the same scene
-                if e.restore.format != CHECKPOINT_FORMAT:
-                    raise RuntimeError(f"a checkpoint of layout '{e.restore.format}', this service reads '{CHECKPOINT_FORMAT}'")
-                model.restore(e.restore.state)
-                tick = e.sim_tick
-                answer(tick)
+                r = e.restore
+                if r.format != CHECKPOINT_FORMAT:
+                    raise RuntimeError(f"a checkpoint of layout '{r.format}', this service reads '{CHECKPOINT_FORMAT}'")
+                if r.part != len(restoring) or r.part >= r.parts:
+                    raise RuntimeError(f"Restore part {r.part} of {r.parts}, expected part {len(restoring)}")
+                restoring.append(r.state)
+                if len(restoring) == r.parts:  # the whole image: go on from it
+                    model.restore(b"".join(restoring))
+                    tick = e.sim_tick
+                    answer(tick)
             elif body == "shutdown":
                 return 0
             elif body == "error":

@@ -35,21 +35,28 @@ std::string compare(const std::string& a, const std::string& b) {
 // second variant falls asleep, so that the DEM answers with the particles that moved only and
 // the gas is held steady (the coupler's partial re-mapping and kept forces cross the
 // checkpoint too). Checkpoints every 0.05 s.
+// The third variant has a gas grid of 110,592 cells, whose image (4.5 MB) travels in two
+// parts, 0.012 s with checkpoints every 0.002 s.
 struct Case {
   const char* name;
   const char* sets;
+  const char* kill_after;  ///< the checkpoint after which the run is killed
 };
 const Case kCases[] = {
-    {"poured", ""},
+    {"poured", " --set run.duration=0.6 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05",
+     "checkpoint at t = 0.3"},
     {"asleep",
+     " --set run.duration=0.6 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05"
      " --set run.skip.sleep=true --set run.skip.steady_gas=true --set run.skip.sleep_speed=0.02"
-     " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2"},
+     " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2",
+     "checkpoint at t = 0.3"},
+    {"fine_gas",
+     " --set run.duration=0.012 --set run.checkpoint_interval=0.002 --set output.frame_interval=0.004"
+     " --set fluid.cells=[32,108,32] --set coupling.interval=5e-4",
+     "checkpoint at t = 0.006"},
 };
 
-std::string bed_args(const Case& c) {
-  return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml --set run.duration=0.6 " +
-         "--set run.checkpoint_interval=0.05 --set output.frame_interval=0.05" + c.sets;
-}
+std::string bed_args(const Case& c) { return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml" + c.sets; }
 
 class Resume : public testing::TestWithParam<Case> {};
 
@@ -60,10 +67,10 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   const Finished w = run_command(run_script() + " " + bed_args(c) + " --out " + whole + " --threads 1", 300);
   ASSERT_EQ(w.status, 0) << w.output;
 
-  // The run that is killed: once the checkpoint at 0.3 s is written, the DEM is stopped (so
+  // The run that is killed: once the checkpoint `kill_after` is written, the DEM is stopped (so
   // the coupler waits, not writes) and the coupler killed, as a crash would.
   BackgroundRun run(bed_args(c) + " --out " + cut + " --threads 1", cut + "/run.out");
-  ASSERT_TRUE(wait_for_text(cut + "/coupler.log", "checkpoint at t = 0.3", 120)) << read_file(cut + "/run.out");
+  ASSERT_TRUE(wait_for_text(cut + "/coupler.log", c.kill_after, 120)) << read_file(cut + "/run.out");
   const pid_t dem = read_pid(cut + "/dem.pid"), coupler = read_pid(cut + "/coupler.pid");
   ASSERT_EQ(kill(dem, SIGSTOP), 0);
   ASSERT_EQ(kill(coupler, SIGKILL), 0);
@@ -75,8 +82,11 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   // Resumed on two threads per service: the results may not depend on it.
   const Finished r = run_command(run_script() + " " + bed_args(c) + " --resume " + cut + " --threads 2", 300);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("resumed from the checkpoint at t = 0.3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("resumed from the " + std::string(c.kill_after)), std::string::npos) << r.output;
   EXPECT_EQ(compare(whole, cut), "");
+  if (std::string(c.name) == "fine_gas") {  // the image in parts
+    EXPECT_NE(read_file(cut + "/fluid.log").find("in 2 parts"), std::string::npos) << read_file(cut + "/fluid.log");
+  }
   if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
     const std::string s = read_file(cut + "/summary.json");
     EXPECT_GT(json_number(s, "fluid_steps_held"), 0.0) << s;
@@ -84,7 +94,9 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   }
 }
 
-TEST_P(Resume, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
+class Interrupt : public testing::TestWithParam<Case> {};
+
+TEST_P(Interrupt, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
   const Case& c = GetParam();
   const std::string whole = fresh_dir(std::string("whole2_") + c.name);
   const std::string cut = fresh_dir(std::string("int_") + c.name);
@@ -106,8 +118,9 @@ TEST_P(Resume, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
   EXPECT_EQ(compare(whole, cut), "");
 }
 
-INSTANTIATE_TEST_SUITE_P(Beds, Resume, testing::ValuesIn(kCases),
-                         [](const testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+std::string case_name(const testing::TestParamInfo<Case>& i) { return i.param.name; }
+INSTANTIATE_TEST_SUITE_P(Beds, Resume, testing::ValuesIn(kCases), case_name);
+INSTANTIATE_TEST_SUITE_P(Beds, Interrupt, testing::Values(kCases[0], kCases[1]), case_name);
 
 TEST(Resume, CtrlCStopsTheRunWithACheckpointNotAtOnce) {
   // Ctrl-C reaches scripts/run and the coupler together (one process group): the coupler
