@@ -122,6 +122,7 @@ bool Orchestrator::answer_known() {
 }
 
 void Orchestrator::restore() {
+  const auto t0 = std::chrono::steady_clock::now();
   const Checkpoint& c = *resume_;
   const Tick n = time_.ticks_per_coupling;
   if (time_.dt != c.time_step || n != c.ticks_per_coupling)
@@ -152,7 +153,8 @@ void Orchestrator::restore() {
   if (c.tick % ticks_per_frame_ != 0 && !c.frames.empty() && c.frames.back().time == time_.seconds(c.tick))
     recorder_.drop_last_frame();
   log::info("resumed from the checkpoint at t = ", time_.seconds(c.tick), " s (coupling step ",
-            state_.coupling_steps, ")");
+            state_.coupling_steps, "; the services restored in ",
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), " s)");
 }
 
 void Orchestrator::write_checkpoint(RunReport& report) {
