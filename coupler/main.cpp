@@ -21,8 +21,9 @@ constexpr const char* kUsage =
     "  --set key=value  overrides a scene key (validated like the file), e.g. --set run.duration=0.5\n"
     "  --endpoint E     where services connect: ipc://PATH or tcp://HOST:PORT\n"
     "                   (default: ipc://DIR/coupler.sock)\n"
-    "  --check          validate the scene, print the services it needs, its name and hash, exit\n"
-    "                   (the DEM service chooses the time step when the run starts)\n"
+    "  --check          validate the scene (sizes against this machine's memory included), print\n"
+    "                   the services it needs, its name, hash, estimated memory and largest\n"
+    "                   message, exit (the DEM service chooses the time step when the run starts)\n"
     "  --describe       print the reference of every scene key (Markdown)\n";
 
 struct Options {
@@ -88,6 +89,10 @@ int main(int argc, char** argv) {
                 << "particles: " << scene.particles.size() << "\n"
                 << "name: " << scene.name << "\n"
                 << "scene_hash: " << scene.hash << "\n";
+      const cgc::coupler::MemoryEstimate m = cgc::coupler::estimate_memory(
+          static_cast<double>(scene.particles.size()), cgc::coupler::cell_total(scene.fluid.cells), scene.needs_fluid());
+      std::cout << "memory_estimate_bytes: coupler " << m.coupler << " dem " << m.dem << " fluid " << m.fluid << "\n"
+                << "max_message_bytes: " << cgc::coupler::largest_message(scene) << "\n";
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;

@@ -2,6 +2,9 @@
 
 #include <omp.h>
 
+#include <cmath>
+#include <limits>
+
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "dem/bed.hpp"
@@ -53,8 +56,13 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   const auto x = plumbing::get_vec3(d.position(), n, "DemSetup.position");
   const auto v = plumbing::get_vec3(d.velocity(), n, "DemSetup.velocity");
   const auto w = plumbing::get_vec3(d.angular_velocity(), n, "DemSetup.angular_velocity");
-  const auto r = plumbing::get_scalars(d.radius(), n, "DemSetup.radius");
-  const auto rho = plumbing::get_scalars(d.density(), n, "DemSetup.density");
+  constexpr double kLargest = std::numeric_limits<double>::max();
+  std::vector<double> r, rho;
+  plumbing::read_scalars(d.radius(), n, "DemSetup.radius", r, {0.0, kLargest, true});
+  plumbing::read_scalars(d.density(), n, "DemSetup.density", rho, {0.0, kLargest, true});
+  for (int k = 0; k < 3; ++k)
+    if (!(p.walls.hi[k] > p.walls.lo[k]) || !std::isfinite(p.walls.lo[k]) || !std::isfinite(p.walls.hi[k]))
+      throw RunError("DemSetup.box_hi must exceed box_lo in every component, both finite");
   std::vector<dem::Particle> particles(n);
   for (std::size_t i = 0; i < n; ++i) particles[i] = {x[i], v[i], w[i], r[i], rho[i]};
 

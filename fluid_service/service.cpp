@@ -2,11 +2,13 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <limits>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "plumbing/arrays.hpp"
+#include "plumbing/transport.hpp"
 
 namespace cgc::fluid_service {
 
@@ -26,7 +28,24 @@ void FluidService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   const wire::FluidSetup& f = s.fluid();
   if (f.threads() > 0) omp_set_num_threads(f.threads());
   if (f.nx() < 1 || f.ny() < 1 || f.nz() < 1) throw RunError("FluidSetup has an empty grid");
-  if (!(f.tick_seconds() > 0.0)) throw RunError("FluidSetup.tick_seconds must be > 0");
+  // Fields of every cell must fit one message (the coupler refuses such scenes at --check).
+  const double cells = static_cast<double>(f.nx()) * f.ny() * f.nz();
+  if (static_cast<double>(plumbing::largest_message_bytes(0, static_cast<std::uint64_t>(cells))) >
+      static_cast<double>(plumbing::kWireLimitBytes))
+    throw RunError("FluidSetup grid of " + std::to_string(f.nx()) + " x " + std::to_string(f.ny()) + " x " +
+                   std::to_string(f.nz()) + " cells: its Fields would not fit a message");
+  if (!(f.tick_seconds() > 0.0) || !std::isfinite(f.tick_seconds()))
+    throw RunError("FluidSetup.tick_seconds must be a finite number > 0, got " + std::to_string(f.tick_seconds()));
+  if (f.ticks_per_step() < 1)
+    throw RunError("FluidSetup.ticks_per_step must be >= 1, got " + std::to_string(f.ticks_per_step()));
+  for (int k = 0; k < 3; ++k) {
+    const double lo = plumbing::from_wire(f.box_lo())[k], hi = plumbing::from_wire(f.box_hi())[k];
+    if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi))
+      throw RunError("FluidSetup.box_hi must exceed box_lo in every component, both finite");
+  }
+  if (!(f.gas_density() > 0.0) || !std::isfinite(f.gas_density()) || !(f.gas_viscosity() > 0.0) ||
+      !std::isfinite(f.gas_viscosity()))
+    throw RunError("FluidSetup.gas_density and gas_viscosity must be finite numbers > 0");
   tick_seconds_ = f.tick_seconds();
   // No model of this service takes free-form options (each has its typed message).
   if (!f.options().empty())

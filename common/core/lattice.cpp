@@ -8,10 +8,23 @@
 namespace cgc {
 namespace {
 
-// Cells along one axis of the region.
+// Cells along one axis of the region, at most 2^32 (more than any count asks for; a
+// spacing far below the region's size would overflow the cast).
 std::size_t cells_along(double lo, double hi, double spacing) {
   if (!(hi > lo)) return 0;
-  return static_cast<std::size_t>(std::floor((hi - lo) / spacing * (1.0 + 1e-12)));
+  const double n = std::floor((hi - lo) / spacing * (1.0 + 1e-12));
+  return n < 0x1p32 ? static_cast<std::size_t>(n) : std::size_t{1} << 32;
+}
+
+// n[0] n[1] n[2] without wrapping: saturated at 2^63.
+std::size_t capacity_of(const std::size_t n[3]) {
+  constexpr std::size_t kMost = std::size_t{1} << 63;
+  std::size_t c = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (n[a] == 0) return 0;
+    c = c > kMost / n[a] ? kMost : c * n[a];
+  }
+  return c;
 }
 
 // SplitMix64 (Steele, Lea & Flood 2014): a tiny generator whose output is fixed by the
@@ -34,9 +47,10 @@ struct SplitMix64 {
 
 std::size_t lattice_capacity(const LatticeSpec& spec) {
   if (!(spec.spacing > 0.0)) return 0;
-  return cells_along(spec.lo.x, spec.hi.x, spec.spacing) *
-         cells_along(spec.lo.y, spec.hi.y, spec.spacing) *
-         cells_along(spec.lo.z, spec.hi.z, spec.spacing);
+  const std::size_t n[3] = {cells_along(spec.lo.x, spec.hi.x, spec.spacing),
+                            cells_along(spec.lo.y, spec.hi.y, spec.spacing),
+                            cells_along(spec.lo.z, spec.hi.z, spec.spacing)};
+  return capacity_of(n);
 }
 
 std::vector<Vec3> lattice_positions(const LatticeSpec& spec, const std::string& field) {
@@ -58,7 +72,7 @@ std::vector<Vec3> lattice_positions(const LatticeSpec& spec, const std::string& 
     const double spare = (spec.hi[a] - spec.lo[a]) - static_cast<double>(n[a]) * spec.spacing;
     start[a] = spec.lo[a] + 0.5 * spare + 0.5 * spec.spacing;
   }
-  const std::size_t capacity = n[0] * n[1] * n[2];
+  const std::size_t capacity = capacity_of(n);
   const std::size_t count = spec.count == 0 ? capacity : spec.count;
   if (count > capacity || capacity == 0) {
     std::ostringstream m;

@@ -7,7 +7,16 @@
 
 namespace cgc {
 
-Tick TimeBase::ticks(double s) const { return static_cast<Tick>(std::llround(s / dt)); }
+Tick TimeBase::ticks(double s) const {
+  const double n = s / dt;
+  // 2^62: room for the sums of ticks a run makes (an end rounded up to a whole step).
+  if (!(std::abs(n) < 0x1p62)) {
+    std::ostringstream m;
+    m << s << " s is " << n << " ticks of " << dt << " s, more than a 64-bit tick count holds";
+    throw RunError(m.str());
+  }
+  return static_cast<Tick>(std::llround(n));
+}
 
 Tick whole_steps(double dt_couple, double dt_dem, const std::string& field) {
   if (!(dt_dem > 0.0) || !(dt_couple > 0.0))

@@ -15,7 +15,8 @@ struct TimeBase {
 
   double seconds(Tick t) const { return static_cast<double>(t) * dt; }
   double coupling_interval() const { return seconds(ticks_per_coupling); }
-  /// Number of ticks in `seconds`, rounded to the nearest tick.
+  /// Number of ticks in `seconds`, rounded to the nearest tick; throws RunError beyond
+  /// 2^62 ticks (or for a non-finite number) rather than wrap.
   Tick ticks(double seconds) const;
 };
 

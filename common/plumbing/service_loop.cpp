@@ -19,6 +19,9 @@ struct Options {
   std::string endpoint;
   log::Level level = log::Level::kInfo;
   double timeout = 60.0;  ///< seconds to wait for Setup
+  /// ZMQ_MAXMSGSIZE of the link, fixed when it connects (before Setup tells the sizes):
+  /// scripts/run gives the scene's largest message (coupler --check); else the wire's limit.
+  std::int64_t max_message = kWireLimitBytes;
 };
 
 Options parse(int argc, char** argv, const std::string& program) {
@@ -36,11 +39,19 @@ Options parse(int argc, char** argv, const std::string& program) {
     } else if (a == "--timeout") {
       o.timeout = std::atof(value().c_str());
       if (!(o.timeout > 0.0)) throw InputError("--timeout", "must be a positive number of seconds");
+    } else if (a == "--max-message") {
+      const double bytes = std::atof(value().c_str());
+      if (!(bytes >= 1024.0 && bytes <= static_cast<double>(kWireLimitBytes)))
+        throw InputError("--max-message", "must be a number of bytes in [1024, " + std::to_string(kWireLimitBytes) + "]");
+      o.max_message = static_cast<std::int64_t>(bytes);
     } else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << program
                 << " --connect ENDPOINT [--log-level debug|info|warn|error] [--timeout SECONDS]\n"
+                   "         [--max-message BYTES]\n"
                    "Connects to the coupler at ENDPOINT (ipc://PATH or tcp://HOST:PORT), takes its\n"
-                   "Setup and runs until Shutdown. --timeout: how long to wait for the Setup.\n";
+                   "Setup and runs until Shutdown. --timeout: how long to wait for the Setup.\n"
+                   "--max-message: the largest message taken (coupler --check prints the scene's;\n"
+                   "default and most: the wire format's 2 GiB); a larger one ends the run.\n";
       std::exit(kExitOk);
     } else {
       throw InputError(a, "unknown option (use --connect ENDPOINT)");
@@ -108,7 +119,9 @@ int run_service(int argc, char** argv, ServiceHandler& handler) {
   };
 
   try {
-    socket = std::make_unique<ServiceSocket>(opt.endpoint, role);
+    LinkOptions link;
+    link.max_message_bytes = opt.max_message;
+    socket = std::make_unique<ServiceSocket>(opt.endpoint, role, link);
     Envelope hello;
     auto* h = hello.mutable_hello();
     h->set_role(handler.role());

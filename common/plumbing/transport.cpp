@@ -32,6 +32,13 @@ void apply_options(zmq::socket_t& s, const LinkOptions& o) {
   // and with the default ~200 kB buffers every message costs hundreds of wake-ups.
   s.set(zmq::sockopt::sndbuf, 8 << 20);
   s.set(zmq::sockopt::rcvbuf, 8 << 20);
+  s.set(zmq::sockopt::maxmsgsize, o.max_message_bytes);
+}
+
+/// Why a connection closed, for a lost peer: ZeroMQ says no more than that it closed.
+std::string closed_because(const std::string& what, std::int64_t max_message_bytes) {
+  return what + ": its process ended, or it sent a message over the limit of " + std::to_string(max_message_bytes) +
+         " bytes, which ZeroMQ refuses";
 }
 
 /// Attaches a monitor (PAIR over inproc) reporting connection events of `s`.
@@ -173,6 +180,16 @@ void keep_large_blocks_in_heap() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and keep up to 1 GiB of free heap
 }
 
+std::uint64_t largest_message_bytes(std::uint64_t particles, std::uint64_t cells, std::uint64_t other_doubles) {
+  constexpr std::uint64_t kPerParticle = 12 * sizeof(double) + 5;  // + a varint particle id
+  constexpr std::uint64_t kPerCell = 8 * sizeof(double);
+  constexpr std::uint64_t kFixed = 1 << 20;
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max() / 4;  // no overflow below
+  if (particles > kMax / kPerParticle || cells > kMax / kPerCell || other_doubles > kMax / sizeof(double))
+    return kMax;
+  return kFixed + kPerParticle * particles + kPerCell * cells + sizeof(double) * other_doubles;
+}
+
 zmq::context_t& context() {
   static zmq::context_t ctx(1);
   return ctx;
@@ -186,7 +203,8 @@ std::string body_name(const Envelope& e) {
 
 // ---------------------------------------------------------------- coupler end
 
-CouplerSocket::CouplerSocket(const std::string& endpoint, const LinkOptions& options) {
+CouplerSocket::CouplerSocket(const std::string& endpoint, const LinkOptions& options)
+    : max_message_bytes_(options.max_message_bytes) {
   socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::router);
   apply_options(*socket_, options);
   socket_->set(zmq::sockopt::router_mandatory, 1);
@@ -259,7 +277,7 @@ Incoming CouplerSocket::receive(Millis deadline) {
         if (ev.event == ZMQ_EVENT_DISCONNECTED && it != peer_of_fd_.end()) {
           in.kind = Incoming::Kind::kPeerLost;
           in.peer = it->second;
-          in.detail = "connection closed";
+          in.detail = closed_because("connection closed", max_message_bytes_);
           peer_of_fd_.erase(it);
           return in;
         }
@@ -280,10 +298,14 @@ void CouplerSocket::forget(const std::string& peer) {
 // ---------------------------------------------------------------- service end
 
 ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& role,
-                             const LinkOptions& options) {
+                             const LinkOptions& options)
+    : max_message_bytes_(options.max_message_bytes) {
   socket_ = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::dealer);
   apply_options(*socket_, options);
   socket_->set(zmq::sockopt::routing_id, role);
+  // A DEALER blocks a send while it has no connection (ZeroMQ does not reconnect after
+  // refusing an oversized message): give up after the heartbeat timeout instead.
+  socket_->set(zmq::sockopt::sndtimeo, static_cast<int>(options.heartbeat_timeout.count()));
   monitor_ = attach_monitor(*socket_, ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED);
   try {
     socket_->connect(endpoint);
@@ -300,7 +322,10 @@ void ServiceSocket::send(Envelope& envelope, std::span<const ArrayField> arrays)
   envelope.set_sequence(++sent_);
   zmq::message_t body = encode(envelope, arrays);
   stats_.bytes_sent += body.size();
-  socket_->send(body, zmq::send_flags::none);
+  if (!socket_->send(body, zmq::send_flags::none))
+    throw RunError(closed_because("cannot send " + body_name(envelope) + " to the coupler, no connection for " +
+                                      std::to_string(socket_->get(zmq::sockopt::sndtimeo) / 1000.0) + " s",
+                                  max_message_bytes_));
   stats_.messages_sent++;
   stats_.encode_seconds += seconds_since(t0);
 }
@@ -322,7 +347,7 @@ Incoming ServiceSocket::receive(Millis deadline) {
         if (ev.event == ZMQ_EVENT_CONNECTED) connected_once_ = true;
         if (ev.event == ZMQ_EVENT_DISCONNECTED && connected_once_) {
           in.kind = Incoming::Kind::kPeerLost;
-          in.detail = "connection to the coupler closed";
+          in.detail = closed_because("connection to the coupler closed", max_message_bytes_);
           return in;
         }
         continue;

@@ -7,6 +7,8 @@
 // protocol version, out-of-sequence). The same classes run over inproc:// endpoints in
 // unit tests.
 #include <chrono>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <span>
@@ -58,10 +60,23 @@ struct Incoming {
 /// The process-wide ZeroMQ context (inproc:// endpoints need a shared one).
 zmq::context_t& context();
 
+/// The largest message the wire format can carry: protobuf parses at most 2 GiB - 1 bytes.
+constexpr std::int64_t kWireLimitBytes = std::numeric_limits<std::int32_t>::max();
+
+/// The largest message of the protocol in either direction for a scene of `particles`
+/// particles and `cells` gas cells, with `other_doubles` further doubles (the inflow
+/// schedule): 12 doubles and a changed-id per particle (DemSetup carries 11), 8 doubles
+/// per cell (Fields carries 7), and 1 MiB for the scalars, texts and tags around them.
+/// Beyond kWireLimitBytes when the scene cannot be sent at all.
+std::uint64_t largest_message_bytes(std::uint64_t particles, std::uint64_t cells, std::uint64_t other_doubles = 0);
+
 /// Transport options shared by both ends.
 struct LinkOptions {
   Millis heartbeat_interval{1000};  ///< ZMTP heartbeat interval (tcp liveness)
   Millis heartbeat_timeout{6000};   ///< a peer silent this long is dropped
+  /// ZMQ_MAXMSGSIZE: ZeroMQ drops the connection of a peer whose next frame announces more
+  /// bytes, before taking any of it into memory (reported as a lost peer).
+  std::int64_t max_message_bytes = kWireLimitBytes;
 };
 
 /// Counts the bytes and time spent moving messages (for summary.json).
@@ -101,6 +116,7 @@ class CouplerSocket {
   std::string endpoint_;
   std::map<std::string, std::uint64_t> sent_, received_;  ///< last sequence per peer
   std::map<int, std::string> peer_of_fd_;                  ///< to name a dropped connection
+  std::int64_t max_message_bytes_;
   TrafficStats stats_;
 };
 
@@ -126,6 +142,7 @@ class ServiceSocket {
   std::unique_ptr<zmq::socket_t> socket_, monitor_;
   std::uint64_t sent_ = 0, received_ = 0;
   bool connected_once_ = false;
+  std::int64_t max_message_bytes_;
   TrafficStats stats_;
 };
 

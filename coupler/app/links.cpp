@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <map>
 
@@ -20,6 +21,21 @@ namespace {
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// A routing id as text for a log (ZeroMQ's own ids are binary).
+std::string printable(const std::string& id) {
+  std::string out;
+  for (unsigned char c : id.substr(0, 64)) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char b[5];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      out += b;
+    }
+  }
+  return out;
 }
 
 /// The capabilities of `hello` that start with `prefix`, without it.
@@ -47,7 +63,13 @@ struct Peer {
 };
 
 struct Links::Impl {
-  Impl(const std::string& endpoint, double timeout) : socket(endpoint), step_timeout(timeout) {}
+  Impl(const std::string& endpoint, double timeout, std::int64_t max_message_bytes)
+      : socket(endpoint, options(max_message_bytes)), step_timeout(timeout) {}
+  static plumbing::LinkOptions options(std::int64_t max_message_bytes) {
+    plumbing::LinkOptions o;
+    o.max_message_bytes = max_message_bytes;
+    return o;
+  }
 
   plumbing::CouplerSocket socket;
   double step_timeout;
@@ -57,11 +79,27 @@ struct Links::Impl {
   Incoming incoming;          ///< the last message received (answers are read in place)
   Envelope taken;             ///< an early answer, moved out of its queue
 
-  Peer& peer(const std::string& name) {
-    if (name == "dem") return dem;
-    if (name == "fluid") return fluid;
-    throw ServiceFailure("a process calling itself '" + name +
-                         "' connected; only dem and fluid may");
+  std::uint64_t dropped = 0;  ///< messages and events from processes not in the run
+
+  /// The service of routing id `name`, or nullptr for a name that is neither.
+  Peer* find(const std::string& name) {
+    if (name == "dem") return &dem;
+    if (name == "fluid") return &fluid;
+    return nullptr;
+  }
+
+  /// The connected service that sent `in`, or nullptr (after logging it) when the sender
+  /// is no service of this run: an unknown name, or one the run does not have (a fluid in
+  /// a DEM-only run, any before its Hello). Its message is dropped; the run goes on.
+  Peer* sender(const Incoming& in) {
+    Peer* p = find(in.peer);
+    if (p != nullptr && p->connected) return p;
+    // The first ten, then one in every power of ten: a flood does not flood the log.
+    if (++dropped <= 10 || std::to_string(dropped).find_first_not_of('0', 1) == std::string::npos)
+      log::warn("dropped ", in.kind == Incoming::Kind::kMessage ? plumbing::body_name(in.envelope) : in.detail,
+                " from a process calling itself '", printable(in.peer), "', which is not a service of this run (",
+                dropped, " dropped so far)");
+    return nullptr;
   }
 
   /// How messages name `p`: its program, pid and host once it has said Hello.
@@ -119,17 +157,25 @@ struct Links::Impl {
                                std::to_string(step_timeout) + " s (run.step_timeout) at " +
                                when(at) + ": it hangs or is far too slow");
         case Incoming::Kind::kPeerLost:
-          throw ServiceFailure(describe(peer(incoming.peer)) + " vanished (" + incoming.detail +
-                               ") at " + when(tick));
         case Incoming::Kind::kInvalid:
-          throw ServiceFailure("invalid message from " + describe(peer(incoming.peer)) + ": " +
-                               incoming.detail);
         case Incoming::Kind::kMessage:
           break;
       }
-      Peer& from = peer(incoming.peer);
+      Peer* sent_by = sender(incoming);
+      if (sent_by == nullptr) continue;
+      Peer& from = *sent_by;
+      if (incoming.kind == Incoming::Kind::kPeerLost)
+        throw ServiceFailure(describe(from) + " vanished (" + incoming.detail + ") at " + when(tick));
+      if (incoming.kind == Incoming::Kind::kInvalid)
+        throw ServiceFailure("invalid message from " + describe(from) + ": " + incoming.detail);
       if (incoming.envelope.has_error()) failed(from, incoming.envelope.error());
       if (&from != &p) {  // the other service answered first: keep it for later
+        // A service has at most one request open; a few answers ahead is a broken one.
+        constexpr std::size_t kMaxEarly = 4;
+        if (from.early.size() >= kMaxEarly)
+          throw ServiceFailure(describe(from) + " sent more than " + std::to_string(kMaxEarly) +
+                               " answers that were not awaited (the last: " + plumbing::body_name(incoming.envelope) +
+                               ")");
         from.early.push_back(std::move(incoming.envelope));
         continue;
       }
@@ -139,8 +185,8 @@ struct Links::Impl {
   }
 };
 
-Links::Links(const std::string& endpoint, double step_timeout)
-    : impl_(std::make_unique<Impl>(endpoint, step_timeout)) {}
+Links::Links(const std::string& endpoint, double step_timeout, std::int64_t max_message_bytes)
+    : impl_(std::make_unique<Impl>(endpoint, step_timeout, max_message_bytes)) {}
 
 Links::~Links() = default;
 
@@ -168,24 +214,35 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
       throw ServiceFailure(who + " did not connect to " + m.socket.endpoint() + " within " +
                            std::to_string(connect_timeout) + " s (run.connect_timeout)");
     }
-    if (in.kind == Incoming::Kind::kPeerLost)
-      throw ServiceFailure(in.peer + " disconnected during the handshake");
-    auto refuse = [&](const std::string& why) {
+    auto answer_error = [&](const std::string& why) {
       Envelope err;
       err.mutable_error()->set_role(wire::ROLE_COUPLER);
       err.mutable_error()->set_message(why);
       m.socket.send(in.peer, err);
+    };
+    Peer* named = m.find(in.peer);
+    if (named == nullptr || !named->needed) {  // not a service of this run: told, dropped
+      if (m.sender(in) == nullptr && in.kind == Incoming::Kind::kMessage)
+        answer_error(named == nullptr ? "only dem and fluid take part in a run" : "this scene runs no " + named->who);
+      continue;
+    }
+    if (in.kind == Incoming::Kind::kPeerLost) {
+      if (named->connected) throw ServiceFailure(in.peer + " disconnected during the handshake");
+      (void)m.sender(in);  // a connection that never said Hello: logged, dropped
+      continue;
+    }
+    auto refuse = [&](const std::string& why) {
+      answer_error(why);
       throw ServiceFailure("refused " + in.peer + ": " + why);
     };
     if (in.kind == Incoming::Kind::kInvalid) refuse(in.detail);
     if (!in.envelope.has_hello())
       refuse("expected Hello first, got " + plumbing::body_name(in.envelope));
-    Peer& p = m.peer(in.peer);
+    Peer& p = *named;
     const wire::Hello& h = in.envelope.hello();
     const wire::Role want = &p == &m.dem ? wire::ROLE_DEM : wire::ROLE_FLUID;
     if (h.role() != want)
       refuse("routing id '" + in.peer + "' but role " + wire::Role_Name(h.role()));
-    if (!p.needed) refuse("this scene runs no " + m.describe(p));
     if (p.connected) refuse("a second " + m.describe(p) + " connected");
     p.connected = true;
     p.hello = h;

@@ -66,8 +66,10 @@ class FluidLink final : public FluidPeer {
 /// The coupler's socket and its two links.
 class Links {
  public:
-  /// Binds `endpoint`; `step_timeout` [s] is the longest wait for one answer.
-  Links(const std::string& endpoint, double step_timeout);
+  /// Binds `endpoint`; `step_timeout` [s] is the longest wait for one answer; ZeroMQ
+  /// refuses a message over `max_message_bytes` (largest_message_bytes(scene)). Messages
+  /// from processes that are no service of this run are logged and dropped.
+  Links(const std::string& endpoint, double step_timeout, std::int64_t max_message_bytes);
   ~Links();
   Links(const Links&) = delete;
   Links& operator=(const Links&) = delete;
@@ -76,7 +78,8 @@ class Links {
   const std::string& endpoint() const;
 
   /// Waits up to `connect_timeout` [s] for the Hello of the DEM and, when `scene` needs
-  /// one, the fluid; refuses a wrong role, a second service or an unneeded one; checks
+  /// one, the fluid; refuses a wrong role or a second Hello (an unneeded service is told
+  /// and ignored, like any process of another name); checks
   /// that the DEM offers the scene's contact law and the fluid its model (InputError
   /// naming the key, listing what is offered).
   void handshake(const Scene& scene, double connect_timeout);

@@ -112,7 +112,8 @@ int Orchestrator::run() {
   RunReport report;
   try {
     recorder_.start();
-    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout);
+    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout,
+                                     static_cast<std::int64_t>(largest_message(scene_)));
     log::info("listening on ", links_->endpoint());
     links_->handshake(scene_, scene_.run.connect_timeout);
     set_up();

@@ -1,5 +1,7 @@
 #include "app/scene.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "coupling/drag.hpp"
 #include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
+#include "plumbing/transport.hpp"
 
 namespace cgc::coupler {
 namespace {
@@ -55,6 +58,43 @@ double common_kappa(const std::vector<ParticleSpec>& particles) {
   return k0;
 }
 
+/// What this machine has for a run [bytes]: MemAvailable of /proc/meminfo, else the
+/// free physical pages (sysconf).
+double available_memory() {
+  std::ifstream f("/proc/meminfo");
+  std::string key;
+  double kib = 0.0;
+  while (f >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024.0;
+    f.ignore(256, '\n');
+  }
+  return static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+std::string gib(double bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return b;
+}
+
+/// Refuses a scene of `particles` particles and `cells` gas cells whose estimated memory
+/// (MemoryEstimate) exceeds what this machine has, naming `particle_key` or fluid.cells,
+/// whichever holds more of it. Checked before a fill is made, so that a 10^8-particle fill
+/// is refused here and not by std::bad_alloc.
+void check_memory(double particles, double cells, bool fluid, const std::string& particle_key) {
+  const MemoryEstimate e = estimate_memory(particles, cells, fluid);
+  const double have = available_memory();
+  if (e.total() <= have) return;
+  const bool by_cells = cells * (MemoryEstimate::kCoupler.per_cell + (fluid ? MemoryEstimate::kFluid.per_cell : 0.0)) >
+                        particles * (MemoryEstimate::kCoupler.per_particle + MemoryEstimate::kDem.per_particle);
+  char counts[160];
+  std::snprintf(counts, sizeof counts, "%.0f particles and %.0f gas cells", particles, cells);
+  throw InputError(by_cells ? "fluid.cells" : particle_key,
+                   std::string(counts) + " need an estimated " + gib(e.total()) + " (coupler " + gib(e.coupler) +
+                       ", dem_service " + gib(e.dem) + ", fluid_service " + gib(e.fluid) + "), more than the " +
+                       gib(have) + " this machine has available (MemAvailable)");
+}
+
 /// particles.fill: N particles on a regular lattice in a region (PAPER.md §4: created on
 /// a grid at the top of the box, then they fall), in lattice order.
 void read_fill(SceneReader& r, Scene& s) {
@@ -78,6 +118,11 @@ void read_fill(SceneReader& r, Scene& s) {
   if (df > d * (1.0 + 1e-12)) throw InputError("particles.fill.fine_diameter", "must not exceed particles.fill.diameter");
   if (spec.spacing < d + 2.0 * spec.jitter)
     throw InputError("particles.fill.spacing", "must be at least diameter + 2 jitter so particles start apart");
+  for (int k = 0; k < 3; ++k)
+    if (!(spec.hi[k] > spec.lo[k]))
+      throw InputError("particles.fill.region.hi", "must exceed particles.fill.region.lo in every component");
+  check_memory(static_cast<double>(s.particles.size() + spec.count), cell_total(s.fluid.cells), s.needs_fluid(),
+               "particles.fill.count");
   for (const Vec3& x : lattice_positions(spec, "particles.fill"))
     s.particles.push_back({d, df, rho, x, v, Vec3{}});
 }
@@ -102,7 +147,44 @@ std::vector<ParticleSpec> read_bed(const std::string& path) {
   std::vector<ParticleSpec> out(n);
   for (std::size_t i = 0; i < n; ++i)
     out[i] = {2.0 * r.values[i], df.values[i], rho.values[i], vec(x, i), vec(v, i), vec(w, i)};
+  // The ranges of the same keys in a scene (particles.list[]); positions are checked
+  // against the box later.
+  auto bad = [&](std::size_t i, const char* what, double value, const char* allowed) {
+    throw InputError("particles.file", "'" + path + "': particle " + std::to_string(i) + " has " + what + " " +
+                                           YAML::Node(value).as<std::string>() + "; allowed " + allowed);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParticleSpec& p = out[i];
+    if (!(p.diameter > 0.0 && p.diameter <= 10.0)) bad(i, "radius", r.values[i], "(0, 5] m");
+    if (!(p.fine_diameter > 0.0 && p.fine_diameter <= p.diameter * (1.0 + 1e-12)))
+      bad(i, "fine_diameter", p.fine_diameter, "(0, its diameter]");
+    if (!(p.density > 0.0 && p.density <= 1e5)) bad(i, "density", p.density, "(0, 1e5] kg/m^3");
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(p.position[k])) bad(i, "a position component", p.position[k], "finite numbers (m)");
+      if (!std::isfinite(p.velocity[k])) bad(i, "a velocity component", p.velocity[k], "finite numbers (m/s)");
+      if (!std::isfinite(p.angular_velocity[k]))
+        bad(i, "an angular_velocity component", p.angular_velocity[k], "finite numbers (rad/s)");
+    }
+  }
   return out;
+}
+
+/// The counts a run derives from the scene, checked before it starts: the coupling steps
+/// (time is counted in 64-bit ticks, several per step) and the size of its largest message.
+void check_counts(const Scene& s) {
+  const double steps = s.run.duration / s.coupling.interval;
+  if (!(steps <= kMaxCouplingSteps)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%g s gives %.3g coupling steps over run.duration = %g s; allowed at most %.0e steps",
+                  s.coupling.interval, steps, s.run.duration, kMaxCouplingSteps);
+    throw InputError("coupling.interval", b);
+  }
+  const std::uint64_t bytes = largest_message(s);
+  if (bytes > static_cast<std::uint64_t>(plumbing::kWireLimitBytes))
+    throw InputError(cell_total(s.fluid.cells) * 8.0 > 12.0 * static_cast<double>(s.particles.size()) ? "fluid.cells"
+                                                                                                     : "particles",
+                     "the largest message of this scene would hold " + std::to_string(bytes) +
+                         " bytes; the wire format carries at most " + std::to_string(plumbing::kWireLimitBytes));
 }
 
 /// Reads every key. With `describe`, only collects the declarations.
@@ -113,6 +195,8 @@ Scene read(SceneReader& r) {
 
   s.box_lo = r.vec3({"box.lo", std::nullopt, -1e6, 1e6, "m", "lower corner of the domain (walls and gas grid)"});
   s.box_hi = r.vec3({"box.hi", std::nullopt, -1e6, 1e6, "m", "upper corner of the domain"});
+  for (int k = 0; k < 3 && !r.describing(); ++k)
+    if (!(s.box_hi[k] > s.box_lo[k])) throw InputError("box.hi", "must exceed box.lo in every component");
 
   s.gas.density = r.number({"gas.density", 1.2, 0.0, 1e5, true, "kg/m^3", "gas density rho_g"});
   s.gas.viscosity = r.number({"gas.viscosity", 1.8e-5, 0.0, 1e3, true, "Pa s", "gas dynamic viscosity eta"});
@@ -213,6 +297,9 @@ Scene read(SceneReader& r) {
     }
     if (s.particles.empty())
       throw InputError("particles", "no particles: give particles.list, particles.fill or particles.file");
+    check_memory(static_cast<double>(s.particles.size()), cell_total(s.fluid.cells), s.needs_fluid(),
+                 !s.particles_file.empty() ? "particles.file" : r.has("particles.fill") ? "particles.fill.count"
+                                                                                        : "particles.list");
     if (s.dem.kappa_scaled_contacts) s.dem.kappa = common_kappa(s.particles);
     const std::size_t listed = s.particles_file.empty() ? r.count("particles.list") : 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
@@ -316,9 +403,7 @@ Scene read(SceneReader& r) {
                            std::to_string(s.particles.size()) + ")");
 
   if (r.describing()) return s;
-  for (int k = 0; k < 3; ++k)
-    if (!(s.box_hi[k] > s.box_lo[k]))
-      throw InputError("box.hi", "must exceed box.lo in every component");
+  check_counts(s);
   return s;
 }
 
@@ -350,6 +435,24 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& sets) 
 coupling::StopRule stop_rule(const Scene& s) {
   const Scene::Run::StopWhen& w = s.run.stop_when;
   return {w.tolerance, w.min_time, w.window, s.run.duration};
+}
+
+double cell_total(const std::array<int, 3>& cells) {
+  return static_cast<double>(cells[0]) * cells[1] * cells[2];
+}
+
+MemoryEstimate estimate_memory(double particles, double cells, bool fluid) {
+  MemoryEstimate e;
+  e.coupler = MemoryEstimate::kFixed + particles * MemoryEstimate::kCoupler.per_particle +
+              cells * MemoryEstimate::kCoupler.per_cell;
+  e.dem = MemoryEstimate::kFixed + particles * MemoryEstimate::kDem.per_particle;
+  e.fluid = fluid ? MemoryEstimate::kFixed + cells * MemoryEstimate::kFluid.per_cell : 0.0;
+  return e;
+}
+
+std::uint64_t largest_message(const Scene& s) {
+  return plumbing::largest_message_bytes(s.particles.size(), static_cast<std::uint64_t>(cell_total(s.fluid.cells)),
+                                         2 * s.gas.inflow_schedule.size());
 }
 
 std::vector<plumbing::Declaration> scene_declarations() {

@@ -140,6 +140,37 @@ struct Scene {
   bool needs_fluid() const { return fluid.model != "none"; }
 };
 
+/// The most coupling steps a scene may ask for (run.duration / coupling.interval): time
+/// is counted in 64-bit ticks, several per step, and each step takes at least a round
+/// trip of messages (0.1 ms), so 10^12 steps are 3 years of wall time.
+constexpr double kMaxCouplingSteps = 1e12;
+
+/// The estimated resident memory of a run's three processes [bytes], checked at --check
+/// against what the machine has (all three run on it under scripts/run). Per particle
+/// and per cell, from measured runs with room to spare: the DEM held 411 MB for the
+/// 291,914 grains of the 2 mm bed (1.4 kB each, contacts and neighbour lists included;
+/// docs/STUDY.md); the coupler holds the particle state, forces, mapping weights and
+/// its messages; the fluid its fields and the multigrid's levels.
+struct MemoryEstimate {
+  struct Rate {
+    double per_particle, per_cell;  ///< [bytes]
+  };
+  static constexpr Rate kCoupler{1000.0, 400.0}, kDem{2000.0, 0.0}, kFluid{0.0, 1000.0};
+  static constexpr double kFixed = 32.0 * 1024 * 1024;  ///< a process with no data [bytes]
+  double coupler = 0.0, dem = 0.0, fluid = 0.0;         ///< [bytes]
+  double total() const { return coupler + dem + fluid; }
+};
+
+/// The estimate for `particles` particles and `cells` gas cells (`fluid`: a fluid service runs).
+MemoryEstimate estimate_memory(double particles, double cells, bool fluid);
+
+/// nx * ny * nz of fluid.cells, as a double (no overflow).
+double cell_total(const std::array<int, 3>& cells);
+
+/// The largest message a run of `scene` sends or receives [bytes] (plumbing::
+/// largest_message_bytes of its particles and cells): ZeroMQ's limit on every socket.
+std::uint64_t largest_message(const Scene& scene);
+
 /// Reads and validates the scene at `path` after `--set key=value` overrides. Throws
 /// InputError (exit 2) naming the field.
 Scene load_scene(const std::string& path, const std::vector<std::string>& sets = {});

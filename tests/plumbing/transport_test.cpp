@@ -215,5 +215,96 @@ TEST(Arrays, EveryKindOfNonFiniteValueIsFoundAnywhereInALongArray) {
   }
 }
 
+// ZMQ_MAXMSGSIZE: a frame over the limit never reaches the receiver, which sees the
+// sender's connection closed and says what the limit was; one under it passes. Over
+// ipc:// (inproc:// hands messages over without the wire decoder that enforces it).
+TEST(Transport, MessageOverTheLimitIsRefusedAndTheLimitNamed) {
+  const std::string path = "/tmp/" + unique_endpoint("") + ".sock";
+  LinkOptions small;
+  small.max_message_bytes = 1 << 20;
+  CouplerSocket coupler("ipc://" + path, small);
+  ServiceSocket dem(coupler.endpoint(), "dem");
+  Envelope hello;
+  hello.mutable_hello()->set_role(wire::ROLE_DEM);
+  dem.send(hello);
+  ASSERT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kMessage);
+  Envelope state;
+  const std::vector<double> under((1 << 20) / 8 - 1000, 0.5), over((1 << 20) / 8 + 1, 0.5);
+  put(under, state.mutable_state()->mutable_radius());
+  dem.send(state);
+  const Incoming ok = coupler.receive(Millis(2000));
+  ASSERT_EQ(ok.kind, Incoming::Kind::kMessage) << ok.detail;
+  EXPECT_EQ(ok.envelope.state().radius_size(), static_cast<int>(under.size()));
+  put(over, state.mutable_state()->mutable_radius());
+  dem.send(state);
+  const Incoming in = coupler.receive(Millis(5000));
+  ASSERT_EQ(in.kind, Incoming::Kind::kPeerLost) << in.detail;
+  EXPECT_EQ(in.peer, "dem");
+  EXPECT_NE(in.detail.find("over the limit of 1048576 bytes"), std::string::npos) << in.detail;
+  std::remove(path.c_str());
+}
+
+TEST(Transport, ServiceRefusesAMessageOverItsLimit) {
+  const std::string path = "/tmp/" + unique_endpoint("") + ".sock";
+  CouplerSocket coupler("ipc://" + path);
+  LinkOptions small;
+  small.max_message_bytes = 64 << 10;
+  ServiceSocket fluid(coupler.endpoint(), "fluid", small);
+  Envelope hello;
+  hello.mutable_hello()->set_role(wire::ROLE_FLUID);
+  fluid.send(hello);
+  ASSERT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kMessage);
+  Envelope exchange;
+  put(std::vector<double>(10000, 1.0), exchange.mutable_exchange()->mutable_porosity());  // 80 kB
+  ASSERT_TRUE(coupler.send("fluid", exchange));
+  const Incoming in = fluid.receive(Millis(5000));
+  ASSERT_EQ(in.kind, Incoming::Kind::kPeerLost) << in.detail;
+  EXPECT_NE(in.detail.find("over the limit of 65536 bytes"), std::string::npos) << in.detail;
+  std::remove(path.c_str());
+}
+
+// largest_message_bytes bounds the protocol's largest messages of a scene's sizes: a
+// DemSetup of n particles with every array, a partial State with every id, a Fields of
+// c cells; and it is not wasteful (within 2x of them, plus its fixed 1 MiB).
+TEST(Transport, LargestMessageBoundsTheProtocolsLargestMessages) {
+  const std::size_t n = 5000, c = 4000;
+  Envelope setup;
+  wire::DemSetup* d = setup.mutable_setup()->mutable_dem();
+  const std::vector<double> v3(3 * n, 1.0 / 3.0), v1(n, 1.0 / 3.0), c3(3 * c, 1.0 / 3.0), c1(c, 1.0 / 3.0);
+  put(v3, d->mutable_position());
+  put(v3, d->mutable_velocity());
+  put(v3, d->mutable_angular_velocity());
+  put(v1, d->mutable_radius());
+  put(v1, d->mutable_density());
+  d->set_contact_law("linear_spring_dashpot");
+  for (int f = 0; f < 6; ++f) d->add_walls(true);
+  Envelope state;
+  wire::State* st = state.mutable_state();
+  put(v3, st->mutable_position());
+  put(v3, st->mutable_velocity());
+  put(v3, st->mutable_angular_velocity());
+  put(v1, st->mutable_radius());
+  for (std::uint32_t i = 0; i < n; ++i) st->add_changed(4'000'000'000u - i);  // 5-byte varints
+  Envelope fields;
+  put(c3, fields.mutable_fields()->mutable_velocity());
+  put(c1, fields.mutable_fields()->mutable_pressure());
+  put(c3, fields.mutable_fields()->mutable_pressure_gradient());
+  for (Envelope* e : {&setup, &state, &fields}) {
+    e->set_protocol_version(kProtocolVersion);
+    e->set_sequence(~std::uint64_t{0});
+    e->set_sim_tick(std::numeric_limits<std::int64_t>::max());
+  }
+  const std::uint64_t fixed = 1 << 20;
+  for (const Envelope* e : {&setup, &state}) {
+    EXPECT_LE(e->ByteSizeLong(), largest_message_bytes(n, 0)) << body_name(*e);
+    EXPECT_GE(2 * e->ByteSizeLong() + fixed, largest_message_bytes(n, 0)) << body_name(*e);
+  }
+  EXPECT_LE(fields.ByteSizeLong(), largest_message_bytes(0, c));
+  EXPECT_GE(2 * fields.ByteSizeLong() + fixed, largest_message_bytes(0, c));
+  // Sizes whose bound would overflow saturate instead of wrapping to a small number.
+  EXPECT_GT(largest_message_bytes(~std::uint64_t{0}, 0), static_cast<std::uint64_t>(kWireLimitBytes));
+  EXPECT_GT(largest_message_bytes(0, ~std::uint64_t{0} / 8), static_cast<std::uint64_t>(kWireLimitBytes));
+}
+
 }  // namespace
 }  // namespace cgc::plumbing
