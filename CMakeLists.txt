@@ -12,6 +12,19 @@ endif()
 
 option(CGC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CGC_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+# libFuzzer targets (tests/fuzz), with clang: everything instrumented for the fuzzer,
+# AddressSanitizer and UndefinedBehaviorSanitizer. Its own build directory (scripts/test).
+option(CGC_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+# ASan + UBSan on every target (scripts/test --sanitize builds the unit tests so).
+option(CGC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(CGC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+elseif(CGC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # All dependencies come from Debian packages (scripts/setup installs them); nothing is
 # downloaded at configure time.
@@ -45,6 +58,9 @@ add_subdirectory(coupler)
 if(CGC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CGC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(CGC_BUILD_BENCH)
   find_package(benchmark REQUIRED)
