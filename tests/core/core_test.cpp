@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/lattice.hpp"
 #include "core/registry.hpp"
 #include "core/sphere.hpp"
 #include "core/ticks.hpp"
@@ -32,6 +33,33 @@ TEST(Ticks, TimeIsAProductNotASum) {
   const TimeBase tb{1e-7, 10};
   EXPECT_DOUBLE_EQ(tb.seconds(10'000'000), 1.0);
   EXPECT_EQ(tb.ticks(0.5), 5'000'000);
+}
+
+// A duration of more ticks than a 64-bit count holds (a coupling interval of 1e-300 s
+// gave "-9223372036854775808 coupling steps") is refused, not wrapped; up to 2^62 counts.
+TEST(Ticks, ACountBeyondSixtyFourBitsIsRefusedNotWrapped) {
+  const TimeBase tiny{1e-300, 1};
+  EXPECT_THROW(tiny.ticks(3.0), RunError);
+  EXPECT_THROW((TimeBase{1e-4, 10}.ticks(std::nan(""))), RunError);
+  EXPECT_EQ((TimeBase{1.0, 1}.ticks(0x1p61)), Tick{1} << 61);
+  EXPECT_EQ((TimeBase{1e-4, 10}.ticks(-1.0)), -10000);
+}
+
+// A spacing far below the region's size saturates the lattice's capacity instead of
+// overflowing the float-to-integer cast or wrapping the product of three axes.
+TEST(Lattice, CapacityOfAHugeLatticeSaturatesAndAFillStillWorks) {
+  LatticeSpec spec;
+  spec.lo = {0.0, 0.0, 0.0};
+  spec.hi = {1.0, 1.0, 1.0};
+  spec.spacing = 1e-300;
+  EXPECT_EQ(lattice_capacity(spec), std::size_t{1} << 63);
+  spec.spacing = 1e-7;  // 10^7 per axis: 10^21 points, beyond 64 bits
+  EXPECT_EQ(lattice_capacity(spec), std::size_t{1} << 63);
+  spec.count = 5;
+  const std::vector<Vec3> p = lattice_positions(spec, "particles.fill");
+  ASSERT_EQ(p.size(), 5u);
+  for (const Vec3& x : p)
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(x[k] >= 0.0 && x[k] <= 1.0) << x[k];
 }
 
 TEST(Registry, UnknownNameListsTheValidOnes) {
