@@ -3,12 +3,15 @@
 #include <malloc.h>
 
 #include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <zmq.hpp>
 
 #include "core/error.hpp"
@@ -22,6 +25,19 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Protobuf logs every string field of invalid UTF-8 it parses to stderr: a hostile peer
+/// could fill the log with them. The parse fails all the same (the message is reported
+/// "undecodable"), so only fatal messages are let through.
+void quiet_protobuf_log() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    google::protobuf::SetLogHandler([](google::protobuf::LogLevel level, const char* file, int line,
+                                       const std::string& message) {
+      if (level == google::protobuf::LOGLEVEL_FATAL) std::fprintf(stderr, "[libprotobuf %s:%d] %s\n", file, line, message.c_str());
+    });
+  });
+}
+
 void apply_options(zmq::socket_t& s, const LinkOptions& o) {
   // A last Error or Shutdown still goes out when the process closes right after sending.
   s.set(zmq::sockopt::linger, 1000);
@@ -33,6 +49,7 @@ void apply_options(zmq::socket_t& s, const LinkOptions& o) {
   s.set(zmq::sockopt::sndbuf, 8 << 20);
   s.set(zmq::sockopt::rcvbuf, 8 << 20);
   s.set(zmq::sockopt::maxmsgsize, o.max_message_bytes);
+  quiet_protobuf_log();
 }
 
 /// Why a connection closed, for a lost peer: ZeroMQ says no more than that it closed.

@@ -98,6 +98,26 @@ TEST(Transport, GarbageIsInvalidNotACrash) {
   EXPECT_EQ(coupler.receive(Millis(2000)).kind, Incoming::Kind::kInvalid);
 }
 
+// A text field of invalid UTF-8 makes the message undecodable, and protobuf's own line
+// about it (one per message: a flood, from a hostile peer) does not reach stderr.
+TEST(Transport, InvalidUtf8IsInvalidAndNotLoggedByProtobuf) {
+  CouplerSocket coupler(unique_endpoint("inproc://"));
+  zmq::socket_t raw = raw_peer(coupler, "dem");
+  Envelope e;
+  e.set_protocol_version(kProtocolVersion);
+  e.set_sequence(1);
+  e.mutable_hello()->set_program("\xff\xfe not UTF-8");
+  std::string bytes;
+  ASSERT_TRUE(e.SerializePartialToString(&bytes));
+  testing::internal::CaptureStderr();
+  raw.send(zmq::buffer(bytes));
+  const Incoming in = coupler.receive(Millis(2000));
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(in.kind, Incoming::Kind::kInvalid);
+  EXPECT_NE(in.detail.find("undecodable"), std::string::npos) << in.detail;
+  EXPECT_EQ(err, "");
+}
+
 TEST(Transport, ReceiveDeadlineExpires) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
   const auto t0 = std::chrono::steady_clock::now();
