@@ -8,7 +8,6 @@
 // unit tests.
 #include <chrono>
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <memory>
 #include <span>
@@ -18,6 +17,7 @@
 #include "cgcosim.pb.h"
 #include "core/vec3.hpp"
 #include "plumbing/heap.hpp"
+#include "plumbing/wire_size.hpp"
 
 namespace zmq {
 class context_t;
@@ -59,16 +59,6 @@ struct Incoming {
 
 /// The process-wide ZeroMQ context (inproc:// endpoints need a shared one).
 zmq::context_t& context();
-
-/// The largest message the wire format can carry: protobuf parses at most 2 GiB - 1 bytes.
-constexpr std::int64_t kWireLimitBytes = std::numeric_limits<std::int32_t>::max();
-
-/// The largest message of the protocol in either direction for a scene of `particles`
-/// particles and `cells` gas cells, with `other_doubles` further doubles (the inflow
-/// schedule): 12 doubles and a changed-id per particle (DemSetup carries 11), 8 doubles
-/// per cell (Fields carries 7), and 1 MiB for the scalars, texts and tags around them.
-/// Beyond kWireLimitBytes when the scene cannot be sent at all.
-std::uint64_t largest_message_bytes(std::uint64_t particles, std::uint64_t cells, std::uint64_t other_doubles = 0);
 
 /// Transport options shared by both ends.
 struct LinkOptions {

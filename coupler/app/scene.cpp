@@ -14,7 +14,7 @@
 #include "coupling/drag.hpp"
 #include "coupling/mapping.hpp"
 #include "plumbing/h5.hpp"
-#include "plumbing/transport.hpp"
+#include "plumbing/wire_size.hpp"
 
 namespace cgc::coupler {
 namespace {

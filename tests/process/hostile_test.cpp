@@ -126,7 +126,7 @@ TEST(HostileInput, FrameOf600MBIsRefusedBeforeItIsReadAndTheRunGoesOn) {
 TEST(HostileInput, ProcessesThatAreNoServiceOfTheRunAreLoggedAndDropped) {
   const std::string dir = fresh_dir("intruders");
   BackgroundRun run(scene_path("falling_particle.yaml") + " --out " + dir +
-                        " --set run.duration=4 --set fluid.model=none --set fluid.cells=[1,1,1]",
+                        " --set run.duration=2 --set fluid.model=none --set fluid.cells=[1,1,1]",
                     dir + "/run.out");
   ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "coupling steps", 60)) << read_file(dir + "/run.out");
   const std::string endpoint = "ipc://" + dir + "/coupler.sock";
@@ -159,8 +159,117 @@ TEST(HostileInput, ProcessesThatAreNoServiceOfTheRunAreLoggedAndDropped) {
   EXPECT_NE(log.find("dropped Fields from a process calling itself 'fluid'"), std::string::npos) << log;
   EXPECT_NE(log.find("undecodable message"), std::string::npos) << log;
   EXPECT_NE(read_file(dir + "/summary.json").find("\"status\": \"ok\""), std::string::npos);
-  EXPECT_NEAR(json_number(read_file(dir + "/summary.json"), "sim_seconds"), 4.0, 1e-9);
+  EXPECT_NEAR(json_number(read_file(dir + "/summary.json"), "sim_seconds"), 2.0, 1e-9);
 }
+
+// ------------------------------------------------ the coupler against a broken service
+
+struct BrokenService {
+  const char* what;
+  /// What the "dem" sends after its Hello (sequence 1) and the coupler's Setup.
+  std::function<std::vector<std::string>()> frames;
+  const char* message;  ///< the coupler's output must hold it
+};
+
+/// A DemStep that fits the falling particle's coupling interval of 1 ms.
+Envelope state_answer(std::vector<double> position) {
+  Envelope e;
+  wire::State* s = e.mutable_state();
+  plumbing::put(position, s->mutable_position());
+  plumbing::put(std::vector<double>(6, 0.0), s->mutable_velocity());
+  plumbing::put(std::vector<double>{0.001, 0.003}, s->mutable_radius());
+  s->mutable_step()->set_time_step(1e-4);
+  s->mutable_step()->set_ticks_per_step(10);
+  s->mutable_step()->set_contact_time(2e-3);
+  s->mutable_step()->set_stable_time_step(4e-4);
+  return e;
+}
+
+/// Stamps `es` with version and sequence numbers from `first` on.
+std::vector<std::string> stamped_from(std::uint64_t first, std::vector<Envelope> es) {
+  std::vector<std::string> out;
+  for (Envelope& e : es) {
+    e.set_protocol_version(plumbing::kProtocolVersion);
+    e.set_sequence(first++);
+    out.push_back(e.SerializeAsString());
+  }
+  return out;
+}
+
+class CouplerAgainstBrokenService : public testing::TestWithParam<BrokenService> {};
+
+// The real coupler (a DEM-only falling particle) and a "dem" of the test's that says a
+// proper Hello, takes the Setup and then answers the case's frames: the run stops with
+// exit 1 naming the service and what was wrong, and summary.json says "failed".
+TEST_P(CouplerAgainstBrokenService, StopsTheRunNamingWhatWasWrong) {
+  const BrokenService& b = GetParam();
+  const std::string dir = fresh_dir(std::string("broken_") + b.what);
+  const std::string endpoint = "ipc://" + dir + "/c.sock";
+  Finished coupler;
+  std::thread t([&] {
+    coupler = run_command(coupler_exe() + " " + scene_path("falling_particle.yaml") + " --out " + dir +
+                              " --endpoint " + endpoint +
+                              " --set fluid.model=none --set run.connect_timeout=20 --set run.step_timeout=10",
+                          60);
+  });
+  zmq::socket_t dem(plumbing::context(), zmq::socket_type::dealer);
+  dem.set(zmq::sockopt::routing_id, "dem");
+  dem.set(zmq::sockopt::linger, 2000);
+  dem.set(zmq::sockopt::rcvtimeo, 20000);
+  dem.connect(endpoint);
+  Envelope hello;
+  hello.mutable_hello()->set_role(wire::ROLE_DEM);
+  hello.mutable_hello()->set_program("broken_dem");
+  hello.mutable_hello()->add_capabilities("contact:linear_spring_dashpot");
+  dem.send(zmq::buffer(stamped_from(1, {hello})[0]));
+  zmq::message_t setup;
+  const bool got = dem.recv(setup).has_value();
+  if (got)
+    for (const std::string& f : b.frames()) dem.send(zmq::buffer(f));
+  t.join();
+  ASSERT_TRUE(got) << coupler.output;
+  EXPECT_EQ(coupler.status, 1) << coupler.output;
+  EXPECT_NE(coupler.output.find(b.message), std::string::npos) << coupler.output;
+  EXPECT_NE(read_file(dir + "/summary.json").find("\"status\": \"failed\""), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Coupler, CouplerAgainstBrokenService,
+    testing::Values(
+        BrokenService{"garbage", [] { return std::vector<std::string>{"\x0a\xff\xff garbage"}; },
+                      "invalid message from dem_service (broken_dem"},
+        BrokenService{"wrong_version",
+                      [] {
+                        Envelope e = state_answer(std::vector<double>(6, 0.05));
+                        e.set_protocol_version(plumbing::kProtocolVersion + 1);
+                        e.set_sequence(2);
+                        return std::vector<std::string>{e.SerializeAsString()};
+                      },
+                      "protocol version"},
+        BrokenService{"sequence_gap", [] { return stamped_from(3, {state_answer(std::vector<double>(6, 0.05))}); },
+                      "sequence number 3 in State, expected 2"},
+        BrokenService{"wrong_body",
+                      [] {
+                        Envelope f;
+                        f.mutable_fields();
+                        return stamped_from(2, {f});
+                      },
+                      "unexpected Fields at tick 0 from dem_service (broken_dem"},
+        BrokenService{"wrong_size", [] { return stamped_from(2, {state_answer(std::vector<double>(9, 0.05))}); },
+                      "State.position from dem_service (broken_dem"},
+        BrokenService{"non_finite",
+                      [] {
+                        return stamped_from(2, {state_answer({0.05, 0.05, 0.05, 0.05, std::nan(""), 0.05})});
+                      },
+                      "holds a non-finite value at index 4"},
+        BrokenService{"oversized",
+                      [] {
+                        Envelope e = state_answer(std::vector<double>(6, 0.05));
+                        plumbing::put(std::vector<double>(300000, 0.05), e.mutable_state()->mutable_angular_velocity());
+                        return stamped_from(2, {e});
+                      },
+                      "over the limit of 1050378 bytes"}),
+    [](const testing::TestParamInfo<BrokenService>& i) { return std::string(i.param.what); });
 
 // ------------------------------------------------ a service against a hostile coupler
 
