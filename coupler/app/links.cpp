@@ -95,7 +95,8 @@ struct Links::Impl {
     Peer* p = find(in.peer);
     if (p != nullptr && p->connected) return p;
     // The first ten, then one in every power of ten: a flood does not flood the log.
-    if (++dropped <= 10 || std::to_string(dropped).find_first_not_of('0', 1) == std::string::npos)
+    const std::string n = std::to_string(++dropped);
+    if (dropped <= 10 || (n[0] == '1' && n.find_first_not_of('0', 1) == std::string::npos))
       log::warn("dropped ", in.kind == Incoming::Kind::kMessage ? plumbing::body_name(in.envelope) : in.detail,
                 " from a process calling itself '", printable(in.peer), "', which is not a service of this run (",
                 dropped, " dropped so far)");
