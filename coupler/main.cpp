@@ -35,9 +35,10 @@ constexpr const char* kUsage =
     "  --keys DIR       CURVE: admit only services holding the keys of DIR/dem.pub, DIR/fluid.pub,\n"
     "                   with DIR/coupler.key (scripts/keys DIR makes them); required for tcp\n"
     "                   on a non-loopback address\n"
-    "  --check          validate the scene (and, with --out, the run directory), print the services\n"
-    "                   it needs, its name and hash, exit\n"
-    "                   (the DEM service chooses the time step when the run starts)\n"
+    "  --check          validate the scene (sizes against this machine's memory included; with --out,\n"
+    "                   the run directory), print the services it needs, its name, hash, estimated\n"
+    "                   memory and largest message, exit (the DEM service chooses the time step when\n"
+    "                   the run starts)\n"
     "  --describe       print the reference of every scene key (Markdown)\n";
 
 struct Options {
@@ -138,6 +139,10 @@ int main(int argc, char** argv) {
                 << "particles: " << scene.particles.size() << "\n"
                 << "name: " << scene.name << "\n"
                 << "scene_hash: " << scene.hash << "\n";
+      const cgc::coupler::MemoryEstimate m = cgc::coupler::estimate_memory(
+          static_cast<double>(scene.particles.size()), cgc::coupler::cell_total(scene.fluid.cells), scene.needs_fluid());
+      std::cout << "memory_estimate_bytes: coupler " << m.coupler << " dem " << m.dem << " fluid " << m.fluid << "\n"
+                << "max_message_bytes: " << cgc::coupler::largest_message(scene) << "\n";
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;

@@ -7,6 +7,7 @@
 // wrong protocol version, out-of-sequence) or a refused connection (CURVE, curve.hpp). The
 // same classes run over inproc:// endpoints in unit tests.
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <span>
@@ -17,6 +18,7 @@
 #include "core/vec3.hpp"
 #include "plumbing/curve.hpp"
 #include "plumbing/heap.hpp"
+#include "plumbing/wire_size.hpp"
 
 namespace zmq {
 class context_t;
@@ -46,10 +48,6 @@ struct ArrayField {
 /// The protocol version this build speaks.
 constexpr std::uint32_t kProtocolVersion = cgcosim::wire::PROTOCOL_VERSION_CURRENT;
 
-/// The largest part of a checkpoint image in one message (CheckpointState, Restore): a
-/// message arriving in many parts keeps the link's heartbeats flowing, and none outgrows
-/// protobuf's 2 GB.
-constexpr std::size_t kImagePart = std::size_t{4} << 20;
 
 /// What a receive produced.
 struct Incoming {
@@ -74,6 +72,9 @@ struct LinkOptions {
   Millis heartbeat_interval{500};
   Millis heartbeat_timeout{2500};  ///< a peer silent this long is dropped (also the TTL)
   CurveKeys curve;                 ///< empty: plaintext (loopback tcp, ipc, inproc only)
+  /// ZMQ_MAXMSGSIZE: ZeroMQ drops the connection of a peer whose next frame announces more
+  /// bytes, before taking any of it into memory (reported as a lost peer).
+  std::int64_t max_message_bytes = kWireLimitBytes;
 };
 
 /// Counts the bytes and time spent moving messages (for summary.json).
@@ -116,6 +117,7 @@ class CouplerSocket {
   std::string endpoint_;
   std::map<std::string, std::uint64_t> sent_, received_;  ///< last sequence per peer
   std::map<int, std::string> peer_of_fd_;                  ///< to name a dropped connection
+  std::int64_t max_message_bytes_;
   TrafficStats stats_;
 };
 
@@ -144,6 +146,7 @@ class ServiceSocket {
   std::unique_ptr<zmq::socket_t> socket_, monitor_;
   std::uint64_t sent_ = 0, received_ = 0;
   bool connected_once_ = false;
+  std::int64_t max_message_bytes_;
   TrafficStats stats_;
 };
 

@@ -80,8 +80,11 @@ class FluidLink final : public FluidPeer {
 class Links {
  public:
   /// Binds `endpoint`, with CURVE when `keys_dir` is not empty (plumbing::read_keys);
-  /// `step_timeout` [s] is the longest wait for one answer (see Impl::deadline).
-  Links(const std::string& endpoint, double step_timeout, const std::string& keys_dir = "");
+  /// `step_timeout` [s] is the longest wait for one answer (see Impl::deadline); ZeroMQ
+  /// refuses a message over `max_message_bytes` (largest_message_bytes(scene)). Messages
+  /// from processes that are no service of this run are logged and dropped.
+  Links(const std::string& endpoint, double step_timeout, std::int64_t max_message_bytes,
+        const std::string& keys_dir = "");
   ~Links();
   Links(const Links&) = delete;
   Links& operator=(const Links&) = delete;
@@ -90,7 +93,8 @@ class Links {
   const std::string& endpoint() const;
 
   /// Waits up to `connect_timeout` [s] for the Hello of the DEM and, when `scene` needs
-  /// one, the fluid; refuses a wrong role, a second service or an unneeded one; checks
+  /// one, the fluid; refuses a wrong role or a second Hello (an unneeded service is told
+  /// and ignored, like any process of another name); checks
   /// that the DEM offers the scene's contact law and the fluid its model (InputError
   /// naming the key, listing what is offered).
   void handshake(const Scene& scene, double connect_timeout);

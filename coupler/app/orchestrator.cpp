@@ -200,7 +200,8 @@ int Orchestrator::run() {
     } else {
       recorder_.start();
     }
-    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout, keys_dir_);
+    links_ = std::make_unique<Links>(endpoint_, scene_.run.step_timeout,
+                                     static_cast<std::int64_t>(largest_message(scene_)), keys_dir_);
     log::info("listening on ", links_->endpoint());
     links_->handshake(scene_, scene_.run.connect_timeout);
     const bool checkpoints = links_->checkpoints();
