@@ -271,6 +271,49 @@ INSTANTIATE_TEST_SUITE_P(
                       "over the limit of 1050378 bytes"}),
     [](const testing::TestParamInfo<BrokenService>& i) { return std::string(i.param.what); });
 
+// A connected DEM that answers its Setup, and with the answer sends six more States nobody
+// asked for: the coupler, awaiting the gas's answer to its Setup (100,000 cells of model
+// mac: tens of milliseconds to build), reads the six queued ones first and stops the run after
+// the fourth instead of queueing them without end.
+TEST(HostileInput, AServiceFloodingUnawaitedAnswersStopsTheRun) {
+  const std::string dir = fresh_dir("flood");
+  const std::string endpoint = "ipc://" + dir + "/c.sock";
+  Finished coupler, fluid;
+  std::thread t([&] {
+    coupler = run_command(coupler_exe() + " " + scene_path("falling_particle.yaml") + " --out " + dir +
+                              " --endpoint " + endpoint +
+                              " --set run.connect_timeout=20 --set run.step_timeout=10 --set fluid.model=mac"
+                              " --set fluid.cells=[20,250,20]",  // its Setup takes the gas tens of ms
+                          60);
+  });
+  std::thread f([&] {
+    fluid = run_command(std::string(CGC_BINARY_DIR) + "/fluid_service/fluid_service --connect " + endpoint, 60);
+  });
+  zmq::socket_t dem(plumbing::context(), zmq::socket_type::dealer);
+  dem.set(zmq::sockopt::routing_id, "dem");
+  dem.set(zmq::sockopt::linger, 2000);
+  dem.set(zmq::sockopt::rcvtimeo, 20000);
+  dem.connect(endpoint);
+  Envelope hello;
+  hello.mutable_hello()->set_role(wire::ROLE_DEM);
+  hello.mutable_hello()->set_program("flooding_dem");
+  hello.mutable_hello()->add_capabilities("contact:linear_spring_dashpot");
+  dem.send(zmq::buffer(stamped_from(1, {hello})[0]));
+  zmq::message_t setup;
+  const bool got = dem.recv(setup).has_value();
+  if (got) {
+    const std::vector<Envelope> out(7, state_answer({0.025, 24.5, 0.05, 0.075, 24.5, 0.05}));  // the answer, six more
+    for (const std::string& b : stamped_from(2, out)) dem.send(zmq::buffer(b));
+  }
+  t.join();
+  f.join();
+  ASSERT_TRUE(got) << coupler.output;
+  EXPECT_EQ(coupler.status, 1) << coupler.output;
+  EXPECT_NE(coupler.output.find("dem_service (flooding_dem, pid 0 on ) sent more than 4 answers that were not awaited"),
+            std::string::npos)
+      << coupler.output;
+}
+
 // ------------------------------------------------ a service against a hostile coupler
 
 /// A valid Setup of one 2 mm particle for dem_service, or of a 1-cell uniform gas for
