@@ -6,8 +6,12 @@
 # public keys it needs, under /run/secrets. run.h5 and summary.json go to the `out` volume
 # (./out beside this file unless CGC_OUT names another directory). CGC_SCENE names a
 # scene of scenes/ (copied into the image); CGC_ARGS adds coupler options (--set key=value).
-# Validated by tests/scripts/test_compose.sh (docker-compose config); README says what
-# has and has not been run.
+# (`${CGC_ARGS:- }`, not `${CGC_ARGS:-}`: podman-compose 1.0.3 of Debian 12 leaves a default
+# that is empty unsubstituted, and the coupler would get the text `${CGC_ARGS:-}`.)
+# Validated by tests/scripts/test_compose.sh (docker-compose config); run for real with
+# podman-compose and compared with a local run by compose/run_local (README, Containers).
+# podman-compose 1.0.3 ignores the volume's driver_opts: compose/run_local creates the
+# volume PROJECT_out as declared below (a bind of CGC_OUT) before `podman-compose up`.
 version: "3.8"
 
 x-image: &image
@@ -21,7 +25,7 @@ services:
       dockerfile: compose/Containerfile
     command: >-
       coupler /scenes/${CGC_SCENE:-falling_particle.yaml} --out /out/${CGC_RUN:-run}
-      --endpoint tcp://0.0.0.0:5555 --keys /run/secrets ${CGC_ARGS:-}
+      --endpoint tcp://0.0.0.0:5555 --keys /run/secrets ${CGC_ARGS:- }
     secrets:
       - source: coupler_key
         target: coupler.key

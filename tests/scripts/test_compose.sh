@@ -4,7 +4,7 @@
 # runs each process in its own container, the coupler binding tcp with CURVE, the services
 # connecting to it, each with only its own keys as secrets, and the output on a volume. It
 # also checks that the image is built from Debian 12 only. It does not build or run the
-# containers (README, Containers, says what has been run).
+# containers: compose/run_local does (scripts/test --containers; README, Containers).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 command -v docker-compose >/dev/null || { echo "docker-compose is missing: run scripts/setup"; exit 1; }
@@ -38,9 +38,13 @@ for name, keys in want.items():
         print(f"FAIL: {name} gets the secrets {sorted(got)}, expected {sorted(keys)}")
         sys.exit(1)
 PY
+# The FROM lines name the build arguments BASE and SLIM, whose defaults are Debian 12 and
+# Debian 12 slim (compose/run_local sets both to a Debian 12 image made from Debian's packages).
 froms=$(grep -E '^FROM ' "$here/compose/Containerfile" | awk '{print $2}')
 for f in $froms; do
-  case "$f" in debian:12|debian:12-slim) ;; *) echo "FAIL: the image starts from $f, not Debian 12"; fail=1;; esac
+  case "$f" in '${BASE}'|'${SLIM}') ;; *) echo "FAIL: the image starts from $f, not \${BASE} or \${SLIM}"; fail=1;; esac
 done
+grep -qx 'ARG BASE=debian:12' "$here/compose/Containerfile" || { echo "FAIL: BASE does not default to debian:12"; fail=1; }
+grep -qx 'ARG SLIM=debian:12-slim' "$here/compose/Containerfile" || { echo "FAIL: SLIM does not default to debian:12-slim"; fail=1; }
 [ $fail = 0 ] && echo "compose/compose.yaml: valid, three containers, CURVE keys as secrets, output volume"
 exit $fail
