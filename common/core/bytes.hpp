@@ -1,7 +1,12 @@
 #pragma once
 // A flat byte image of plain data, for checkpoints: each part of the run (the DEM solver,
 // the gas model, the coupler's state) writes what its next step depends on into a
-// ByteWriter and reads it back, in the same order, from a ByteReader. Values are stored as
+// ByteWriter and reads it back, in the same order, from a ByteReader. Both offer item()
+// and sized(), so that one function template lists a layout once for both directions:
+//   template <typename IO, typename S> void image(IO& io, S& s) {  // S const when writing
+//     io.item(s.count, s.flag);
+//     io.sized(s.count, "positions", s.x, s.v);  // vectors that must hold `count` entries
+//   } Values are stored as
 // their bytes (the same machine and build resume them bit for bit); a vector is its length
 // and its elements. The reader checks every length against the bytes left before it
 // allocates, so a truncated or hostile image is a RunError naming `what`, never a crash
@@ -41,6 +46,16 @@ class ByteWriter {
   }
   void put(const std::string& text) { put(std::string_view(text)); }
   void put(const char* text) { put(std::string_view(text)); }
+
+  /// The layout interface (see the top of this file).
+  template <typename... T>
+  void item(const T&... values) {
+    (put(values), ...);
+  }
+  template <typename... T>
+  void sized(std::size_t, const char*, const T&... values) {
+    (put(values), ...);
+  }
 
   /// The image so far (moved out).
   std::string take() { return std::move(out_); }
@@ -88,6 +103,16 @@ class ByteReader {
     if (values.size() != n)
       throw RunError(what_ + ": " + name + " holds " + std::to_string(values.size()) + " entries, expected " +
                      std::to_string(n));
+  }
+
+  /// The layout interface (see the top of this file): sized() checks each vector's length.
+  template <typename... T>
+  void item(T&... values) {
+    (get(values), ...);
+  }
+  template <typename... T>
+  void sized(std::size_t n, const char* name, T&... values) {
+    (get(values, n, name), ...);
   }
 
   /// Throws unless every byte has been read (an image of another layout).

@@ -11,57 +11,40 @@
 namespace cgc::coupler {
 namespace {
 
-void put_dem(ByteWriter& o, const DemState& p) {
-  for (const auto* a : {&p.position, &p.velocity, &p.angular_velocity}) o.put(*a);
-  o.put(p.radius);
-  for (double v : {p.kinetic_energy, p.max_overlap_ratio, p.mean_contacts, p.bed_height, p.bulk_packing_fraction,
-                   p.compute_seconds})
-    o.put(v);
-  o.put(p.steps_done);
-  o.put(p.partial);
-  o.put(p.changed);
-  o.put(p.changed_from_position);
-  o.put(p.changed_from_velocity);
-  o.put(p.sleep);
-}
-
-void get_dem(ByteReader& in, DemState& p) {
-  in.get(p.position);
+template <typename IO, typename D>
+void dem_image(IO& io, D& p) {
+  io.item(p.position);
   const std::size_t n = p.position.size();
-  in.get(p.velocity, n, "particle velocities");
-  in.get(p.angular_velocity);
-  in.get(p.radius, n, "particle radii");
-  for (double* v : {&p.kinetic_energy, &p.max_overlap_ratio, &p.mean_contacts, &p.bed_height,
-                    &p.bulk_packing_fraction, &p.compute_seconds})
-    in.get(*v);
-  in.get(p.steps_done);
-  in.get(p.partial);
-  in.get(p.changed);
-  in.get(p.changed_from_position, p.changed.size(), "changed particles");
-  in.get(p.changed_from_velocity, p.changed.size(), "changed particles");
-  in.get(p.sleep);
-  for (std::uint32_t i : p.changed)
-    if (i >= n) throw RunError(in.what() + ": a changed particle past the particles");
+  io.sized(n, "particles", p.velocity, p.radius);
+  io.item(p.angular_velocity);  // only as fresh as the last answer that carried it
+  io.item(p.kinetic_energy, p.max_overlap_ratio, p.mean_contacts, p.bed_height, p.bulk_packing_fraction,
+          p.compute_seconds, p.steps_done, p.partial, p.changed);
+  io.sized(p.changed.size(), "changed particles", p.changed_from_position, p.changed_from_velocity);
+  io.item(p.sleep);
 }
 
-void put_gas(ByteWriter& o, const GasState& g) {
-  o.put(g.velocity);
-  o.put(g.pressure);
-  o.put(g.pressure_gradient);
-  o.put(g.iterations);
-  o.put(g.residual);
-  o.put(g.compute_seconds);
-  o.put(g.held);
+template <typename IO, typename G>
+void gas_image(IO& io, G& g) {
+  io.item(g.velocity);
+  io.sized(g.velocity.size(), "gas fields", g.pressure, g.pressure_gradient);
+  io.item(g.iterations, g.residual, g.compute_seconds, g.held);
 }
 
-void get_gas(ByteReader& in, GasState& g) {
-  in.get(g.velocity);
-  in.get(g.pressure, g.velocity.size(), "gas pressure");
-  in.get(g.pressure_gradient, g.velocity.size(), "gas pressure gradient");
-  in.get(g.iterations);
-  in.get(g.residual);
-  in.get(g.compute_seconds);
-  in.get(g.held);
+/// Everything in CouplerState, in one order for both directions.
+template <typename IO, typename S>
+void state_image(IO& io, S& s) {
+  io.item(s.tick, s.coupling_steps);
+  dem_image(io, s.particles);
+  gas_image(io, s.gas);
+  io.item(s.porosity);
+  io.sized(s.particles.position.size(), "particle properties", s.fine_diameter, s.density, s.volume);
+  io.item(s.total_mass, s.initial_bed_height);
+  auto& b = s.series;
+  io.item(b.time);
+  io.sized(b.time.size(), "bed series", b.pressure_gradient, b.pressure_drop, b.porosity, b.rms_speed, b.bed_height);
+  io.item(s.stop.reason, s.stop.precision_reached, s.stats, s.costs, s.skipped);
+  auto& h = s.hold;
+  io.item(h.change, h.velocity_before, h.gradient_before, h.porosity_solved, h.solved_at, h.held_since);
 }
 
 /// Every scalar of a YAML document by its dotted path (list entries as path.N).
@@ -100,59 +83,16 @@ std::string checkpoint_path(const std::string& out_dir) { return out_dir + "/che
 
 std::string save_state(const CouplerState& s) {
   ByteWriter o;
-  o.put(s.tick);
-  o.put(s.coupling_steps);
-  put_dem(o, s.particles);
-  put_gas(o, s.gas);
-  for (const auto* a : {&s.porosity, &s.fine_diameter, &s.density, &s.volume}) o.put(*a);
-  o.put(s.total_mass);
-  o.put(s.initial_bed_height);
-  const BedSeries& b = s.series;
-  for (const auto* a : {&b.time, &b.pressure_gradient, &b.pressure_drop, &b.porosity, &b.rms_speed, &b.bed_height})
-    o.put(*a);
-  o.put(s.stop.reason);
-  o.put(s.stop.precision_reached);
-  o.put(s.stats);
-  o.put(s.costs);
-  o.put(s.skipped);
-  const GasHoldState& h = s.hold;
-  o.put(h.change);
-  o.put(h.velocity_before);
-  o.put(h.gradient_before);
-  o.put(h.porosity_solved);
-  o.put(h.solved_at);
-  o.put(h.held_since);
+  state_image(o, s);
   return o.take();
 }
 
 void load_state(std::string_view image, CouplerState& s) {
   ByteReader in(image, "the coupler's checkpoint");
-  in.get(s.tick);
-  in.get(s.coupling_steps);
-  get_dem(in, s.particles);
-  get_gas(in, s.gas);
-  const std::size_t n = s.particles.position.size();
-  in.get(s.porosity);
-  for (auto* a : {&s.fine_diameter, &s.density, &s.volume}) in.get(*a, n, "particle properties");
-  in.get(s.total_mass);
-  in.get(s.initial_bed_height);
-  BedSeries& b = s.series;
-  in.get(b.time);
-  for (auto* a : {&b.pressure_gradient, &b.pressure_drop, &b.porosity, &b.rms_speed, &b.bed_height})
-    in.get(*a, b.time.size(), "bed series");
-  in.get(s.stop.reason);
-  in.get(s.stop.precision_reached);
-  in.get(s.stats);
-  in.get(s.costs);
-  in.get(s.skipped);
-  GasHoldState& h = s.hold;
-  in.get(h.change);
-  in.get(h.velocity_before);
-  in.get(h.gradient_before);
-  in.get(h.porosity_solved);
-  in.get(h.solved_at);
-  in.get(h.held_since);
+  state_image(in, s);
   in.finish();
+  for (std::uint32_t i : s.particles.changed)
+    if (i >= s.particles.position.size()) throw RunError(in.what() + ": a changed particle past the particles");
 }
 
 void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const CouplerState& state) {

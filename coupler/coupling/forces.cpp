@@ -192,33 +192,24 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
   return forces_;
 }
 
-void ForceModel::save(ByteWriter& out) const {
-  out.put(exchange_.beta);
-  out.put(exchange_.solid_velocity);
-  out.put(exchange_.particle_beta);
-  out.put(exchange_.particle_porosity);
-  out.put(exchange_.particle_gas_velocity);
-  for (const auto* a : {&forces_.drag, &forces_.pressure, &forces_.total, &forces_.gas_velocity}) out.put(*a);
-  out.put(forces_.beta);
-  out.put(conservation_);
-  out.put(volume_residual_);
+template <typename IO, typename F>
+void ForceModel::image(IO& io, F& f) {
+  io.sized(f.grid_.cells(), "cell exchange", f.exchange_.beta, f.exchange_.solid_velocity);
+  io.item(f.exchange_.particle_beta);
+  const std::size_t n = f.exchange_.particle_beta.size();
+  io.sized(n, "particle exchange", f.exchange_.particle_porosity, f.exchange_.particle_gas_velocity);
+  io.item(f.forces_.total);  // empty before the first forces()
+  io.sized(f.forces_.total.size(), "particle forces", f.forces_.drag, f.forces_.pressure, f.forces_.gas_velocity,
+           f.forces_.beta);
+  io.item(f.conservation_, f.volume_residual_);
 }
 
+void ForceModel::save(ByteWriter& out) const { image(out, *this); }
+
 void ForceModel::load(ByteReader& in) {
-  const std::size_t cells = grid_.cells();
-  in.get(exchange_.beta, cells, "cell exchange");
-  in.get(exchange_.solid_velocity, cells, "cell solid velocity");
-  in.get(exchange_.particle_beta);
-  const std::size_t n = exchange_.particle_beta.size();
-  in.get(exchange_.particle_porosity, n, "particle porosity");
-  in.get(exchange_.particle_gas_velocity, n, "particle gas velocity");
-  for (auto* a : {&forces_.drag, &forces_.pressure, &forces_.total, &forces_.gas_velocity}) in.get(*a);
-  in.get(forces_.beta);
-  for (std::size_t m : {forces_.drag.size(), forces_.pressure.size(), forces_.total.size(),
-                        forces_.gas_velocity.size(), forces_.beta.size()})
-    if (m != forces_.total.size() || !(m == 0 || m == n)) throw RunError(in.what() + ": forces of another size");
-  in.get(conservation_);
-  in.get(volume_residual_);
+  image(in, *this);
+  if (!(forces_.total.empty() || forces_.total.size() == exchange_.particle_beta.size()))
+    throw RunError(in.what() + ": forces of another size");
 }
 
 }  // namespace cgc::coupling

@@ -129,6 +129,9 @@ class ForceModel {
 
  private:
   void resize(std::size_t n);
+  /// The checkpoint's layout, for both directions (core/bytes.hpp).
+  template <typename IO, typename F>
+  static void image(IO& io, F& f);
   /// Particle q against the cell porosity and gas velocity, as exchange() takes it: its
   /// stencil and beta (stored in exchange_'s per-particle arrays); `bad` when out of range.
   struct ParticleGas {

@@ -332,32 +332,21 @@ const CellFields& Mapper::finish() {
   return fields_;
 }
 
-void Mapper::save(ByteWriter& out) const {
-  out.put(raw_);
-  out.put(chunk_volume_);
-  out.put(fields_.porosity);
-  out.put(fields_.solid_volume);
-  out.put(fields_.solid_velocity);
-  out.put(fields_.floor_hits);
-  out.put(fields_.min_raw_porosity);
-  out.put(fields_.particle_volume);
-  out.put(fields_.volume_residual);
-  out.put(floor_hits_total_);
+template <typename IO, typename M>
+void Mapper::image(IO& io, M& m) {
+  const std::size_t cells = m.grid_.cells();
+  io.item(m.raw_);
+  io.sized(m.chunk_volume_.size(), "mapping chunks", m.chunk_volume_);
+  io.sized(cells, "cell fields", m.fields_.porosity, m.fields_.solid_volume, m.fields_.solid_velocity);
+  io.item(m.fields_.floor_hits, m.fields_.min_raw_porosity, m.fields_.particle_volume, m.fields_.volume_residual);
+  io.item(m.floor_hits_total_);
 }
 
+void Mapper::save(ByteWriter& out) const { image(out, *this); }
+
 void Mapper::load(ByteReader& in) {
-  const std::size_t cells = grid_.cells();
-  in.get(raw_);
-  if (!(raw_.empty() || raw_.size() == cells * kComp)) throw RunError(in.what() + ": a mapping of another grid");
-  in.get(chunk_volume_, chunk_volume_.size(), "mapping chunks");
-  in.get(fields_.porosity, cells, "porosity");
-  in.get(fields_.solid_volume, cells, "solid volume");
-  in.get(fields_.solid_velocity, cells, "solid velocity");
-  in.get(fields_.floor_hits);
-  in.get(fields_.min_raw_porosity);
-  in.get(fields_.particle_volume);
-  in.get(fields_.volume_residual);
-  in.get(floor_hits_total_);
+  image(in, *this);
+  if (!(raw_.empty() || raw_.size() == grid_.cells() * kComp)) throw RunError(in.what() + ": a mapping of another grid");
 }
 
 }  // namespace cgc::coupling

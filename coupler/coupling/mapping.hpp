@@ -127,6 +127,9 @@ class Mapper {
     if (scheme_ == PorosityScheme::kCentre) add_centre(p, r, v, sign, buf);
     else add_divided(p, r, v, sign, buf, s);
   }
+  /// The checkpoint's layout, for both directions (core/bytes.hpp).
+  template <typename IO, typename M>
+  static void image(IO& io, M& m);
   /// Smoothing (raw_ into packed_, smoothed scheme) and porosity, with the statistics.
   const CellFields& finish();
 

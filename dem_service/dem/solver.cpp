@@ -197,7 +197,9 @@ struct SolverState {
   std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
 
   double kick_drift();
-  // Checkpoints (Solver::save): every member a later step reads, in one order.
+  // Checkpoints (Solver::save): every member a later step reads, in one order (image()).
+  template <typename IO, typename S>
+  static void image(IO& io, S& s);
   void save(ByteWriter& o) const;
   void load(ByteReader& in);
   // Sleeping (the Sleep section below).
@@ -618,63 +620,31 @@ double EngineFor<Law, T>::elastic_energy(int threads) const {
 // Checkpoints. The image holds every member that a later step reads; what the constructor
 // derives from Params (walls, gravity, dt, skin, the sleep thresholds) is not in it, so the
 // Solver restored must be built from the same Params and particles.
-void SolverState::save(ByteWriter& o) const {
-  o.put(builds);
-  o.put(r_max);
-  o.put(drag);
-  for (const auto* a : {&id, &slot}) o.put(*a);
-  for (const auto* a : {&x, &v, &w, &fc, &tc, &f_ext, &u, &x_build, &vp, &wp}) o.put(*a);
-  for (const auto* a : {&r, &m, &inv_m, &inv_i, &beta}) o.put(*a);
-  o.put(xi_wall);
-  o.put(since_check);
-  for (const auto* a : {&asleep, &live, &wake}) o.put(*a);
-  for (const auto* a : {&live_list, &marked, &quiet}) o.put(*a);
-  o.put(live_dirty);
-  for (const auto* a : {&fc_rest, &ext_rest, &fw}) o.put(*a);
-  o.put(load_limit2);
-  o.put(n_asleep);
-  o.put(sleep_stats);
-  o.put(revision);
-  o.put(held_version);
-  for (const auto* a : {&pairs.first, &pairs.second, &pairs.row_start, &pairs.rev_start, &pairs.rev_pair}) o.put(*a);
-  for (const auto* a : {&xi, &pf, &ptj}) o.put(*a);
+template <typename IO, typename S>
+void SolverState::image(IO& io, S& s) {
+  const std::size_t n = s.id.size(), ns = s.sleep.enabled ? n : 0;
+  io.item(s.builds, s.r_max, s.drag);
+  io.sized(n, "particle order", s.id, s.slot);
+  io.sized(n, "particle vectors", s.x, s.v, s.w, s.fc, s.tc, s.f_ext, s.x_build, s.vp, s.wp);
+  io.sized(n, "particle scalars", s.r, s.m, s.inv_m, s.inv_i);
+  io.sized(n, "wall springs", s.xi_wall);
+  io.item(s.u, s.beta);  // the drag's (empty without it)
+  io.item(s.since_check);
+  io.sized(ns, "sleep flags", s.asleep, s.live, s.wake, s.quiet);
+  io.item(s.live_list, s.marked, s.live_dirty);
+  io.sized(ns, "sleep forces", s.fc_rest, s.ext_rest, s.fw, s.load_limit2);
+  io.item(s.n_asleep, s.sleep_stats, s.revision, s.held_version);
+  io.item(s.pairs.first);
+  io.sized(s.pairs.first.size(), "pair list", s.pairs.second, s.xi, s.pf);
+  io.item(s.pairs.row_start, s.pairs.rev_start, s.pairs.rev_pair, s.ptj);
 }
+
+void SolverState::save(ByteWriter& o) const { image(o, *this); }
 
 void SolverState::load(ByteReader& in) {
   const std::size_t n = id.size();
-  in.get(builds);
-  in.get(r_max);
-  in.get(drag);
-  for (auto* a : {&id, &slot}) in.get(*a, n, "particle order");
-  for (auto* a : {&x, &v, &w, &fc, &tc, &f_ext, &x_build, &vp, &wp}) {
-    if (a == &x_build) in.get(u);  // the drag's gas velocity: empty without it
-    in.get(*a, n, "particle vectors");
-  }
-  for (auto* a : {&r, &m, &inv_m, &inv_i}) in.get(*a, n, "particle scalars");
-  in.get(beta);
-  in.get(xi_wall, n, "wall springs");
-  in.get(since_check);
-  const std::size_t ns = sleep.enabled ? n : 0;
-  for (auto* a : {&asleep, &live, &wake}) in.get(*a, ns, "sleep flags");
-  in.get(live_list);
-  in.get(marked);
-  in.get(quiet, ns, "quiet steps");
-  in.get(live_dirty);
-  for (auto* a : {&fc_rest, &ext_rest, &fw}) in.get(*a, ns, "sleep forces");
-  in.get(load_limit2, ns, "sleep loads");
-  in.get(n_asleep);
-  in.get(sleep_stats);
-  in.get(revision);
-  in.get(held_version);
+  image(in, *this);
   held_cached = ~std::uint64_t{0};
-  in.get(pairs.first);
-  in.get(pairs.second, pairs.first.size(), "pair list");
-  in.get(pairs.row_start);
-  in.get(pairs.rev_start);
-  in.get(pairs.rev_pair);
-  in.get(xi, pairs.size(), "tangential springs");
-  in.get(pf, pairs.size(), "pair forces");
-  in.get(ptj);
   if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
   // Every index the passes follow must stay in range: a damaged image is refused here.
   auto below = [&](const std::vector<std::uint32_t>& a, std::size_t limit) {
