@@ -47,6 +47,12 @@ void state_image(IO& io, S& s) {
   io.item(h.change, h.velocity_before, h.gradient_before, h.porosity_solved, h.solved_at, h.held_since);
 }
 
+/// The run's time base and where run.h5 stands, in one order for both directions.
+template <typename IO, typename C>
+void head_image(IO& io, C& c) {
+  io.item(c.tick, c.time_step, c.ticks_per_coupling, c.output.rows, c.output.frames, c.frames);
+}
+
 /// Every scalar of a YAML document by its dotted path (list entries as path.N).
 void flatten(const YAML::Node& node, const std::string& path, std::map<std::string, std::string>& out) {
   if (node.IsMap()) {
@@ -105,12 +111,7 @@ void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const Cou
   f.text["fluid_format"] = c.fluid.format;
   f.text["time"] = std::to_string(static_cast<double>(c.tick) * c.time_step);
   ByteWriter head;  // the numbers a resume checks, bit for bit
-  head.put(c.tick);
-  head.put(c.time_step);
-  head.put(c.ticks_per_coupling);
-  head.put(c.output.rows);
-  head.put(c.output.frames);
-  head.put(c.frames);
+  head_image(head, c);
   f.images["run"] = head.take();
   f.images["coupler"] = c.state;
   f.images["interphase"] = c.interphase;
@@ -155,12 +156,7 @@ Checkpoint read_checkpoint(const std::string& out_dir, const Scene& scene) {
   c.fluid.format = text("fluid_format");
   try {
     ByteReader head(f.images.at("run"), "the checkpoint's run image");
-    head.get(c.tick);
-    head.get(c.time_step);
-    head.get(c.ticks_per_coupling);
-    head.get(c.output.rows);
-    head.get(c.output.frames);
-    head.get(c.frames);
+    head_image(head, c);
     head.finish();
     c.state = f.images.at("coupler");
     c.interphase = f.images.at("interphase");
