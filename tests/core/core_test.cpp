@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
+#include "core/bytes.hpp"
 #include "core/error.hpp"
 #include "core/lattice.hpp"
 #include "core/registry.hpp"
@@ -79,6 +81,81 @@ TEST(Registry, UnknownNameListsTheValidOnes) {
 TEST(Sphere, VolumeAndMassOfAUnitSphere) {
   EXPECT_NEAR(sphere_volume(1.0), 4.18879020478639, 1e-14);  // 4 pi / 3
   EXPECT_NEAR(sphere_mass(1000.0, 0.003), 1000.0 * 4.18879020478639 * 2.7e-8, 1e-15);
+}
+
+// Checkpoint images (core/bytes.hpp): what goes in comes out bit for bit, in the order
+// written; a short, padded or hostile image is a RunError, never a crash or an allocation
+// of the size the image claims.
+struct Sample {
+  std::int64_t tick = 0;
+  double x = 0.0;
+  std::vector<Vec3> v;
+  std::vector<bool> flags;
+  std::string name;
+};
+
+template <typename IO, typename S>
+void sample_image(IO& io, S& s) {
+  io.item(s.tick, s.x, s.name);
+  io.sized(3, "vectors", s.v);
+  io.item(s.flags);
+}
+
+TEST(Bytes, AnImageReadsBackBitForBit) {
+  const Sample a{-7, std::nextafter(0.1, 1.0), {{1.0, -0.0, 3.5}, {4e-300, 5.0, 6.0}, {7.0, 8.0, -9.0}},
+                 {true, false, true}, "dem_service 1"};
+  ByteWriter w;
+  sample_image(w, a);
+  const std::string image = w.take();
+  Sample b;
+  ByteReader r(image, "the sample");
+  sample_image(r, b);
+  r.finish();
+  EXPECT_EQ(b.tick, a.tick);
+  EXPECT_EQ(std::memcmp(&b.x, &a.x, sizeof a.x), 0);
+  ASSERT_EQ(b.v.size(), 3u);
+  EXPECT_EQ(std::memcmp(b.v.data(), a.v.data(), 3 * sizeof(Vec3)), 0);  // -0.0 and denormals too
+  EXPECT_EQ(b.flags, a.flags);
+  EXPECT_EQ(b.name, a.name);
+}
+
+TEST(Bytes, AShortPaddedOrHostileImageIsRefused) {
+  ByteWriter w;
+  const Sample a{1, 2.0, {{}, {}, {}}, {true}, "x"};
+  sample_image(w, a);
+  const std::string image = w.take();
+  for (std::size_t cut : {std::size_t{0}, std::size_t{5}, image.size() - 1}) {
+    Sample b;
+    ByteReader r(std::string_view(image).substr(0, cut), "the sample");
+    EXPECT_THROW(sample_image(r, b), RunError) << "cut at " << cut;
+  }
+  {
+    const std::string padded = image + "z";
+    Sample b;
+    ByteReader r(padded, "the sample");
+    sample_image(r, b);
+    EXPECT_THROW(r.finish(), RunError);
+  }
+  {
+    // A vector claiming 2^60 elements in a 16-byte image: refused before any allocation.
+    ByteWriter h;
+    h.put(std::uint64_t{1} << 60);
+    h.put(0.0);
+    const std::string hostile = h.take();
+    ByteReader r(hostile, "the hostile image");
+    std::vector<double> v;
+    EXPECT_THROW(r.get(v), RunError);
+    EXPECT_TRUE(v.empty());
+  }
+  {
+    // A vector of another length than the layout wants.
+    ByteWriter h;
+    h.put(std::vector<Vec3>(2));
+    const std::string two = h.take();
+    ByteReader r(two, "the image");
+    std::vector<Vec3> v;
+    EXPECT_THROW(r.sized(3, "vectors", v), RunError);
+  }
 }
 
 }  // namespace
