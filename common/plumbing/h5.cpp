@@ -94,6 +94,28 @@ void string_attribute(hid_t obj, const std::string& name, const std::string& val
   H5Tclose(type);
 }
 
+/// An HDF5 iteration callback collecting the names it visits into a std::vector<std::string>.
+template <typename Info>
+herr_t collect_name(hid_t, const char* name, const Info*, void* names) {
+  static_cast<std::vector<std::string>*>(names)->push_back(name);
+  return 0;
+}
+
+/// The string attribute `name` of `obj` ("" when absent or not a string).
+std::string string_attribute_of(hid_t obj, const std::string& name) {
+  std::string out;
+  if (H5Aexists(obj, name.c_str()) > 0) {
+    hid_t a = H5Aopen(obj, name.c_str(), H5P_DEFAULT);
+    hid_t type = H5Aget_type(a);
+    const std::size_t size = H5Tget_size(type);
+    std::vector<char> buf(size + 1, '\0');
+    if (H5Tget_class(type) == H5T_STRING && H5Aread(a, type, buf.data()) >= 0) out = buf.data();
+    H5Tclose(type);
+    H5Aclose(a);
+  }
+  return out;
+}
+
 void double_attribute(hid_t obj, const std::string& name, double value) {
   hid_t space = H5Screate(H5S_SCALAR);
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
@@ -341,47 +363,29 @@ CheckpointFile read_checkpoint_file(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw RunError("cannot open the checkpoint '" + path + "' (missing or damaged)");
+  // Names first (an iteration may not read what it visits), then the values, in one open.
+  std::vector<std::string> attributes, images;
+  H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, &collect_name<H5A_info_t>, &attributes);
+  hid_t group = H5Lexists(file, "/images", H5P_DEFAULT) > 0 ? H5Gopen2(file, "/images", H5P_DEFAULT) : -1;
+  if (group >= 0) H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, &collect_name<H5L_info_t>, &images);
   CheckpointFile c;
-  struct Lists {
-    std::vector<std::string> attributes, images;
-  } lists;
-  H5Aiterate2(
-      file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-      [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
-        static_cast<Lists*>(data)->attributes.push_back(name);
-        return 0;
-      },
-      &lists);
-  if (H5Lexists(file, "/images", H5P_DEFAULT) > 0) {
-    hid_t g = H5Gopen2(file, "/images", H5P_DEFAULT);
-    H5Literate(
-        g, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-        [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-          static_cast<Lists*>(data)->images.push_back(name);
-          return 0;
-        },
-        &lists);
-    H5Gclose(g);
-  }
-  H5Fclose(file);
-  for (const std::string& a : lists.attributes) c.text[a] = read_attribute(path, a);
-  file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) throw RunError("cannot open the checkpoint '" + path + "'");
-  for (const std::string& name : lists.images) {
-    const std::string where = "/images/" + name;
-    hid_t ds = H5Dopen2(file, where.c_str(), H5P_DEFAULT);
-    hid_t space = H5Dget_space(ds);
-    const hssize_t n = H5Sget_simple_extent_npoints(space);
+  for (const std::string& a : attributes) c.text[a] = string_attribute_of(file, a);
+  for (const std::string& name : images) {
+    hid_t ds = H5Dopen2(group, name.c_str(), H5P_DEFAULT);
+    hid_t space = ds >= 0 ? H5Dget_space(ds) : -1;
+    const hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
     std::string bytes(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
     const herr_t st = n > 0 ? H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) : 0;
-    H5Sclose(space);
-    H5Dclose(ds);
+    if (space >= 0) H5Sclose(space);
+    if (ds >= 0) H5Dclose(ds);
     if (ds < 0 || n < 0 || st < 0) {
+      H5Gclose(group);
       H5Fclose(file);
-      throw RunError("cannot read " + where + " of the checkpoint '" + path + "'");
+      throw RunError("cannot read /images/" + name + " of the checkpoint '" + path + "'");
     }
     c.images[name] = std::move(bytes);
   }
+  if (group >= 0) H5Gclose(group);
   H5Fclose(file);
   return c;
 }
@@ -424,16 +428,7 @@ std::string read_attribute(const std::string& path, const std::string& name) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) return "";
-  std::string out;
-  if (H5Aexists(file, name.c_str()) > 0) {
-    hid_t a = H5Aopen(file, name.c_str(), H5P_DEFAULT);
-    hid_t type = H5Aget_type(a);
-    const std::size_t size = H5Tget_size(type);
-    std::vector<char> buf(size + 1, '\0');
-    if (H5Tget_class(type) == H5T_STRING && H5Aread(a, type, buf.data()) >= 0) out = buf.data();
-    H5Tclose(type);
-    H5Aclose(a);
-  }
+  const std::string out = string_attribute_of(file, name);
   H5Fclose(file);
   return out;
 }

@@ -70,8 +70,6 @@ class RunFile {
   /// Leaves the file as it is on disk: nothing is written, flushed or closed again (when the
   /// disk is full, a write could leave it unreadable).
   void abandon() { broken_ = true; }
-  /// Removes the frames from `index` on (a resumed run's end frame of the run before it).
-  void remove_frames_from(std::size_t index);
   /// Rows of the series `name` on disk and pending.
   std::size_t rows(const std::string& name) const;
 
@@ -86,6 +84,8 @@ class RunFile {
   template <typename F>
   void guarded(F&& write);
   void write_pending();
+  /// Removes the frames from `index` on (Continue).
+  void remove_frames_from(std::size_t index);
   void write_frame_data(std::size_t index, double time, const FrameParticles& particles,
                         const FrameFields* fields);
   std::string path_;

@@ -213,11 +213,13 @@ zmq::context_t& context() {
   return ctx;
 }
 
-std::string body_name(const Envelope& e) {
-  const auto* field = Envelope::descriptor()->FindFieldByNumber(static_cast<int>(e.body_case()));
+std::string body_name(Envelope::BodyCase body) {
+  const auto* field = Envelope::descriptor()->FindFieldByNumber(static_cast<int>(body));
   if (field == nullptr) return "empty envelope";
   return field->message_type()->name();
 }
+
+std::string body_name(const Envelope& e) { return body_name(e.body_case()); }
 
 // ---------------------------------------------------------------- coupler end
 

@@ -152,5 +152,7 @@ class ServiceSocket {
 
 /// Human name of an envelope's body ("State", "Fields", ...), for messages and logs.
 std::string body_name(const Envelope& envelope);
+/// The same for a kind of body (Envelope::kState: "State").
+std::string body_name(Envelope::BodyCase body);
 
 }  // namespace cgc::plumbing

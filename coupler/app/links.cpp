@@ -66,15 +66,6 @@ std::vector<std::string> offered(const wire::Hello& hello, const std::string& pr
   return out;
 }
 
-const char* expected_name(Envelope::BodyCase body) {
-  switch (body) {
-    case Envelope::kState: return "State";
-    case Envelope::kFields: return "Fields";
-    case Envelope::kCheckpointState: return "CheckpointState";
-    default: return "an answer";
-  }
-}
-
 }  // namespace
 
 /// One service as the coupler knows it.
@@ -263,7 +254,7 @@ struct Links::Impl {
       if (e.body_case() != body || e.sim_tick() != at)
         throw ServiceFailure("unexpected " + plumbing::body_name(e) + " at tick " +
                              std::to_string(e.sim_tick()) + " from " + describe(p) + "; expected " +
-                             expected_name(body) + " at tick " + std::to_string(at));
+                             plumbing::body_name(body) + " at tick " + std::to_string(at));
       return e;
     };
     if (!p.early.empty()) {

@@ -148,10 +148,6 @@ void Orchestrator::restore() {
     if (!same_bits(gas.velocity, state_.gas.velocity) || !same_bits(gas.pressure, state_.gas.pressure))
       throw ServiceFailure("fluid_service restored gas fields other than those of the checkpoint");
   }
-  // A run that ended at the checkpoint wrote a frame there; one that goes on writes frames on
-  // its grid only.
-  if (c.tick % ticks_per_frame_ != 0 && !c.frames.empty() && c.frames.back().time == time_.seconds(c.tick))
-    recorder_.drop_last_frame();
   log::info("resumed from the checkpoint at t = ", time_.seconds(c.tick), " s (coupling step ",
             state_.coupling_steps, "; the services restored in ",
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), " s)");
@@ -174,6 +170,12 @@ void Orchestrator::write_checkpoint(RunReport& report) {
   if (interphase_) c.interphase = interphase_->save();
   c.output = recorder_.flush_for_checkpoint();
   c.frames = recorder_.frames();
+  // The end frame of a run that stops off the frame grid (run.duration, a stop rule) is not
+  // one of a run that goes on: left out here, a resume cuts it like anything written later.
+  if (state_.tick % ticks_per_frame_ != 0 && !c.frames.empty() && c.frames.back().time == time_.seconds(state_.tick)) {
+    c.frames.pop_back();
+    --c.output.frames;
+  }
   const double bytes = static_cast<double>(c.state.size() + c.interphase.size() + c.dem.state.size() + c.fluid.state.size());
   recorder_.check_room_for_checkpoint(bytes);  // the last checkpoint stays whole either way
   coupler::write_checkpoint(recorder_.out_dir(), c, state_);

@@ -97,13 +97,6 @@ void Recorder::resume(const plumbing::RunFile::Continue& at, const std::vector<p
   write_index();
 }
 
-void Recorder::drop_last_frame() {
-  if (frames_.empty()) return;
-  frames_.pop_back();
-  run_->remove_frames_from(frames_.size());
-  write_index();
-}
-
 plumbing::RunFile::Continue Recorder::flush_for_checkpoint() {
   run_->flush();
   return {run_->rows("time"), run_->frames_written()};

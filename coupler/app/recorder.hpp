@@ -44,9 +44,6 @@ class Recorder {
   /// As start(), for a resumed run: takes up run.h5 where `at` says (cutting off what the
   /// stopped run wrote after its checkpoint) with the frames `frames`.
   void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames);
-  /// Removes the last frame (a resumed run's: the end frame of the shorter run it goes on
-  /// from, which an uninterrupted run does not write).
-  void drop_last_frame();
   /// Throws RunError unless the disk has room for a checkpoint of `bytes`.
   void check_room_for_checkpoint(double bytes) const { check_space(out_dir_ + "/checkpoint.h5", 2.0 * bytes + 65536.0); }
   /// Flushes run.h5 and says where it stands (for a checkpoint).

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -40,18 +40,9 @@ const char* const kRunFiles[] = {"run.h5", "summary.json", "checkpoint.h5", "run
 /// What summary.json says of the run in `dir` ("status" and "scene"), for messages.
 std::string describe_run(const std::string& dir) {
   std::ifstream f(dir + "/summary.json");
-  std::stringstream text;
-  text << f.rdbuf();
-  const std::string s = text.str();
-  auto field = [&](const std::string& key) {
-    const auto at = s.find("\"" + key + "\": \"");
-    if (at == std::string::npos) return std::string();
-    const auto from = at + key.size() + 5;
-    return s.substr(from, s.find('"', from) - from);
-  };
-  const std::string status = field("status"), scene = field("scene");
-  if (status.empty()) return "a run";
-  return "the run of scene '" + scene + "' (status " + status + ")";
+  const nlohmann::json j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("status")) return "a run";
+  return "the run of scene '" + j.value("scene", std::string()) + "' (status " + j.value("status", std::string()) + ")";
 }
 
 }  // namespace
