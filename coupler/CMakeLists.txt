@@ -24,6 +24,7 @@ add_library(coupler_app STATIC
   app/interphase.cpp
   app/link_messages.cpp
   app/links.cpp
+  app/guards.cpp
   app/orchestrator.cpp
   app/recorder.cpp
   app/run_dir.cpp

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "app/checkpoint.hpp"
+#include "app/guards.hpp"
 #include "app/orchestrator.hpp"
 #include "app/run_dir.hpp"
 #include "app/scene.hpp"
@@ -22,7 +23,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: coupler SCENE.yaml [--out DIR] [--set key=value ...] [--endpoint ENDPOINT]\n"
-    "                          [--keys DIR] [--overwrite | --resume] [--log-level L] [--check]\n"
+    "                          [--keys DIR] [--overwrite | --resume] [--log-level L] [--check [--guards-warn]]\n"
     "       coupler --describe\n"
     "  --out DIR        where run.h5 and summary.json go (default: runs/<scene name>); a directory\n"
     "                   holding a run is refused unless --overwrite or --resume\n"
@@ -37,14 +38,18 @@ constexpr const char* kUsage =
     "                   on a non-loopback address\n"
     "  --check          validate the scene (sizes against this machine's memory included; with --out,\n"
     "                   the run directory), print the services it needs, its name, hash, estimated\n"
-    "                   memory and largest message, exit (the DEM service chooses the time step when\n"
-    "                   the run starts)\n"
+    "                   memory and largest message, and the stability criteria with their values and\n"
+    "                   limits (docs/STABILITY.md), exit; 2 when one is beyond its hard limit (the run\n"
+    "                   checks them again from the DEM's own step when it starts)\n"
+    "  --guards-warn    with --check: a criterion beyond its hard limit is printed (\"refused: ...\")\n"
+    "                   but --check exits 0, and the run refuses it when it starts (scripts/run and\n"
+    "                   the studies, whose refused points are results)\n"
     "  --describe       print the reference of every scene key (Markdown)\n";
 
 struct Options {
   std::string scene, out, endpoint, keys;
   std::vector<std::string> sets;
-  bool check = false, describe = false, overwrite = false, resume = false;
+  bool check = false, describe = false, overwrite = false, resume = false, guards_warn = false;
   cgc::log::Level level = cgc::log::Level::kInfo;
 };
 
@@ -62,6 +67,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--keys") o.keys = value();
     else if (a == "--log-level") o.level = cgc::log::parse_level(value(), "--log-level");
     else if (a == "--check") o.check = true;
+    else if (a == "--guards-warn") o.guards_warn = true;
     else if (a == "--overwrite") o.overwrite = true;
     else if (a == "--resume") o.resume = true;
     else if (a == "--describe") o.describe = true;
@@ -143,6 +149,22 @@ int main(int argc, char** argv) {
           static_cast<double>(scene.particles.size()), cgc::coupler::cell_total(scene.fluid.cells), scene.needs_fluid());
       std::cout << "memory_estimate_bytes: coupler " << m.coupler << " dem " << m.dem << " fluid " << m.fluid << "\n"
                 << "max_message_bytes: " << cgc::coupler::largest_message(scene) << "\n";
+      // The stability criteria from the scene alone (the run prints them again from the
+      // DEM's answer); a hard limit passed is refused here too (exit 2).
+      cgc::coupler::GuardInputs in = cgc::coupler::estimate_inputs(scene);
+      if (scene.coupling.adaptive) {
+        const int level = cgc::coupler::start_level(scene, in);
+        in.interval = scene.coupling.interval / static_cast<double>(1 << level);
+        std::cout << "coupling_interval: auto, starting at " << in.interval << " s\n";
+      }
+      const std::vector<cgc::coupler::Criterion> criteria = cgc::coupler::assess(scene, in);
+      for (const cgc::coupler::Criterion& c : criteria)
+        std::cout << (c.refused() ? "refused: " : c.warns() ? "warning: " : "guard: ") << c.line() << "\n";
+      for (const cgc::coupler::Criterion& c : criteria)
+        if (c.refused() && !o.guards_warn) {
+          std::cout.flush();
+          cgc::coupler::enforce({c});
+        }
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;

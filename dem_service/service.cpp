@@ -69,7 +69,8 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
 
   // This DEM's own step for its law and these particles, fitted to the coupling interval.
   const dem::StepChoice step =
-      dem::choose_time_step(p, particles, d.coupling_interval(), d.time_step(), d.time_step_fraction());
+      dem::choose_time_step(p, particles, d.coupling_interval(), d.time_step(), d.time_step_fraction(),
+                            std::max<Tick>(1, d.steps_multiple()));
   p.dt = step.dt;
   solver_ = std::make_unique<dem::Solver>(p, std::move(particles));
   log::info(n, " particles, law ", p.contact_law, ", dt = ", p.dt, " s (", step.steps_per_interval,

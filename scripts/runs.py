@@ -21,7 +21,7 @@ def coupler():
 def check(scene, sets):
     """`coupler SCENE --check` with the overrides `sets` (["--set", "k=v", ...]): the fields it
     prints (name, scene_hash, services, ...), or None with its message when the scene is bad."""
-    p = subprocess.run([coupler(), scene, "--check"] + sets, capture_output=True, text=True)
+    p = subprocess.run([coupler(), scene, "--check", "--guards-warn"] + sets, capture_output=True, text=True)
     if p.returncode != 0:
         return None, (p.stdout + p.stderr).strip()
     return dict(line.split(": ", 1) for line in p.stdout.splitlines() if ": " in line), ""

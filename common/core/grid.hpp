@@ -2,6 +2,7 @@
 // The structured grid shared by the gas solver and the coupler's mapping: an axis-aligned
 // box split into nx x ny x nz equal cells. Cell (i, j, k) has flat index
 // i + nx * (j + ny * k); y is up.
+#include <array>
 #include <cstddef>
 
 #include "core/vec3.hpp"
@@ -18,6 +19,12 @@ struct Grid {
     return static_cast<std::size_t>(i) +
            static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) +
                                            static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+  }
+  /// The (i, j, k) of flat index `c`.
+  std::array<int, 3> ijk(std::size_t c) const {
+    const std::size_t layer = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    return {static_cast<int>(c % static_cast<std::size_t>(nx)),
+            static_cast<int>(c % layer / static_cast<std::size_t>(nx)), static_cast<int>(c / layer)};
   }
   double cell_volume() const {
     const Vec3 h = spacing();

@@ -160,6 +160,29 @@ double SceneReader::number(const NumberSpec& s) {
   return v;
 }
 
+std::optional<double> SceneReader::number_or_auto(const NumberSpec& s, bool auto_default) {
+  // Declared here first: number() below then finds the key declared and adds nothing.
+  declare(s.key, "number or auto", auto_default ? "auto" : s.def ? fmt(*s.def) : "required",
+          range_text(s.min, s.max, s.min_open) + " or auto", s.unit, s.doc);
+  const YAML::Node n = find(s.key);
+  if (absent(n) && (auto_default || describe_)) return std::nullopt;
+  if (!absent(n) && n.IsScalar() && n.Scalar() == "auto") {
+    used_->insert(path(s.key));
+    return std::nullopt;
+  }
+  if (!absent(n)) {
+    try {
+      (void)as_number(n, path(s.key), "a number");
+    } catch (const InputError&) {
+      throw InputError(path(s.key), "expected a number in " + range_text(s.min, s.max, s.min_open) +
+                                        (*s.unit ? std::string(" ") + s.unit : "") + " or auto, got " + shown(n));
+    }
+  }
+  NumberSpec spec = s;
+  if (auto_default) spec.def = std::nullopt;
+  return number(spec);
+}
+
 long long SceneReader::integer(const IntegerSpec& s) {
   declare(s.key, "integer", s.def ? std::to_string(*s.def) : "required",
           "[" + std::to_string(s.min) + ", " + std::to_string(s.max) + "]", "", s.doc);

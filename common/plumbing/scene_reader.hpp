@@ -101,6 +101,9 @@ class SceneReader {
   explicit SceneReader(YAML::Node root, bool describe = false);
 
   double number(const NumberSpec& s);
+  /// A number in the spec's range, or the word `auto` (nullopt: the program chooses).
+  /// `auto_default`: an absent key is `auto` (the spec's def is then ignored).
+  std::optional<double> number_or_auto(const NumberSpec& s, bool auto_default);
   long long integer(const IntegerSpec& s);
   std::string text(const TextSpec& s);
   bool boolean(const BoolSpec& s);

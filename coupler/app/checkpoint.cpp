@@ -45,6 +45,7 @@ void state_image(IO& io, S& s) {
   io.item(s.stop.reason, s.stop.precision_reached, s.stats, s.costs, s.skipped);
   auto& h = s.hold;
   io.item(h.change, h.velocity_before, h.gradient_before, h.porosity_solved, h.solved_at, h.held_since);
+  io.item(s.interval);
 }
 
 /// The run's time base and where run.h5 stands, in one order for both directions.

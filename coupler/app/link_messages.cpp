@@ -1,5 +1,7 @@
 #include "app/link_messages.hpp"
 
+#include "app/guards.hpp"
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -23,6 +25,7 @@ void dem_setup(const Scene& scene, wire::DemSetup* d) {
   for (bool w : scene.dem.walls) d->add_walls(w);
   d->set_threads(scene.dem.threads);
   d->set_coupling_interval(scene.coupling.interval);
+  if (scene.coupling.adaptive) d->set_steps_multiple(1 << kIntervalLevels);
   d->set_time_step(scene.dem.time_step);
   d->set_time_step_fraction(scene.dem.time_step_fraction);
   d->set_skin(scene.dem.skin);

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstring>
 
+#include "app/guards.hpp"
 #include "app/interphase.hpp"
 #include "app/links.hpp"
 #include "app/scheme.hpp"
@@ -39,6 +40,8 @@ Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoin
       resume_(std::move(resume)) {}
 
 Orchestrator::~Orchestrator() = default;
+
+double Orchestrator::interval() const { return time_.seconds(time_.ticks_per_coupling >> state_.interval.level); }
 
 void Orchestrator::set_up() {
   // The DEM first: it chooses the step, which is the fluid's unit of time.
@@ -89,6 +92,15 @@ void Orchestrator::set_up() {
     state_.gas.pressure.assign(grid.cells(), 0.0);
     state_.gas.pressure_gradient.assign(grid.cells(), Vec3{});
   }
+  // The guards with numbers (guards.hpp): from the DEM's own step and the bed it reported.
+  if (scene_.coupling.adaptive) {
+    state_.interval.start_level = start_level(scene_, run_inputs(scene_, step, state_.particles, time_.coupling_interval()));
+    state_.interval.level = state_.interval.start_level;
+    log::info("coupling.interval auto: starting at ", interval(), " s (max ", time_.coupling_interval(),
+              " s, min ", time_.seconds(n >> kIntervalLevels), " s)");
+  }
+  enforce(assess(scene_, run_inputs(scene_, step, state_.particles, interval())));
+  watch_ = std::make_unique<RunWatch>(scene_);
   SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};
   const Scene::Run::Skip& skip = scene_.run.skip;
   parts.hold = {skip.steady_gas,      skip.gas_tolerance,       time_.ticks(skip.gas_max_hold),
@@ -110,7 +122,7 @@ bool Orchestrator::answer_known() {
   if (!rule.enabled) return false;
   std::string why;
   for (const std::string& name : rule.series) {
-    const coupling::StopCheck c = coupling::check_known(state_.series.named(name), time_.coupling_interval(),
+    const coupling::StopCheck c = coupling::check_known(state_.series.named(name), sample_spacing(state_, time_, scene_.coupling.adaptive),
                                                         stop_rule(scene_));
     if (!c.known) return false;
     why = why.empty() || why == c.why ? c.why : "precision";  // steady only when every series is
@@ -129,11 +141,13 @@ void Orchestrator::restore() {
     throw InputError("--resume", "the DEM chose a step of " + std::to_string(time_.dt) + " s (" + std::to_string(n) +
                                      " per coupling interval), the checkpoint's run " + std::to_string(c.time_step) +
                                      " s (" + std::to_string(c.ticks_per_coupling) + ")");
-  if (c.tick % n != 0) throw InputError("--resume", "the checkpoint is not at a coupling step (damaged)");
   if (c.tick >= end_tick_)
     throw InputError("run.duration", "the checkpoint is at t = " + std::to_string(time_.seconds(c.tick)) +
                                          " s, at or past the end of this run: give a longer run.duration to go on");
   load_state(c.state, state_);
+  if (state_.interval.level < 0 || state_.interval.level > kIntervalLevels ||
+      c.tick % (n >> state_.interval.level) != 0)
+    throw InputError("--resume", "the checkpoint is not at a coupling step (damaged)");
   if (state_.tick != c.tick || state_.particles.position.size() != scene_.particles.size())
     throw InputError("--resume", "the coupler's image does not fit the checkpoint (damaged)");
   if (interphase_) interphase_->restore(c.interphase);
@@ -223,7 +237,7 @@ int Orchestrator::run() {
         scene_.run.checkpoint_interval > 0.0 ? std::max<Tick>(n, (time_.ticks(scene_.run.checkpoint_interval) + n - 1) / n * n) : 0;
     Tick checkpointed = resume_ ? state_.tick : -1;
     while (state_.tick < end_tick_) {
-      const Tick next = state_.tick + time_.ticks_per_coupling;
+      const Tick next = state_.tick + (time_.ticks_per_coupling >> state_.interval.level);
       // The spins go to bed.h5: ask for them when this step may be the last.
       scheme_->step(next, next == end_tick_ || may_stop, state_);
       if (const DemState& p = state_.particles; p.partial) {
@@ -232,8 +246,12 @@ int Orchestrator::run() {
         if (p.changed.empty()) ++state_.skipped.unchanged_states;
       }
       if (interphase_) account_gas();
+      const double step_interval = time_.seconds(next - state_.tick);
       state_.tick = next;
       ++state_.coupling_steps;
+      const Watched watched = watch_->check(state_, state_.coupling_steps, time_.seconds(state_.tick), step_interval);
+      if (scene_.coupling.adaptive)
+        IntervalControl::update(state_.interval, watched, state_.tick, time_.ticks_per_coupling, time_.dt);
       recorder_.record(state_, interphase_ ? interphase_->last_force() : std::span<const Vec3>{});
       const bool done = answer_known();
       if (state_.tick % ticks_per_frame_ == 0 || state_.tick == end_tick_ || done) recorder_.write_frame(state_);

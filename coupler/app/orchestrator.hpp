@@ -22,6 +22,7 @@ namespace cgc::coupler {
 class Links;
 class Interphase;
 class CouplingScheme;
+class RunWatch;
 
 /// Asks the run to stop (from a signal's thread): after the coupling step under way it
 /// writes a checkpoint (when the services offer them), summary.json with the status
@@ -51,6 +52,8 @@ class Orchestrator {
   void account_gas();
   /// After set_up(): the coupler's state and the services' from the checkpoint resume_.
   void restore();
+  /// The coupling interval of the next step [s].
+  double interval() const;
   /// Writes checkpoint.h5 at state_.tick (counted in `report`).
   void write_checkpoint(RunReport& report);
 
@@ -63,6 +66,7 @@ class Orchestrator {
   std::unique_ptr<Links> links_;
   std::unique_ptr<Interphase> interphase_;
   std::unique_ptr<CouplingScheme> scheme_;
+  std::unique_ptr<RunWatch> watch_;
   std::optional<Checkpoint> resume_;
 };
 

@@ -1,5 +1,7 @@
 #include "app/recorder.hpp"
 
+#include "app/guards.hpp"
+
 #include <cmath>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -267,7 +269,14 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   j["particles"] = p.position.size();
   j["dem_steps"] = s.tick;
   j["dem_time_step"] = time_.dt;
-  j["coupling_interval"] = time_.coupling_interval();
+  j["coupling_interval"] = time_.seconds(time_.ticks_per_coupling >> s.interval.level);
+  if (scene_.coupling.adaptive)
+    j["automatic_interval"] = {{"max_interval", time_.coupling_interval()},
+                               {"start", time_.seconds(time_.ticks_per_coupling >> s.interval.start_level)},
+                               {"end", time_.seconds(time_.ticks_per_coupling >> s.interval.level)},
+                               {"shortest", time_.seconds(time_.ticks_per_coupling >> kIntervalLevels)},
+                               {"halvings", s.interval.halvings},
+                               {"restores", s.interval.restores}};
   j["coupling_steps"] = s.coupling_steps;
   j["drag_law"] = scene_.coupling.drag_law;
   j["gas"] = {{"density", scene_.gas.density}, {"viscosity", scene_.gas.viscosity}};
@@ -307,7 +316,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
     };
     const std::vector<double> g = mean_std("dpdy", s.series.pressure_gradient);
     // The precision of that mean: batch means over the same samples (coupling/statistics.hpp).
-    const coupling::MeanEstimate ge = coupling::estimate_mean(g, time_.coupling_interval());
+    const coupling::MeanEstimate ge = coupling::estimate_mean(g, sample_spacing(s, time_, scene_.coupling.adaptive));
     j["dpdy_sem"] = ge.standard_error;
     j["dpdy_correlation_time"] = ge.correlation_time;
     mean_std("pressure_drop", s.series.pressure_drop);
@@ -332,7 +341,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
     stop["precision_reached"] = s.stop.precision_reached;
     stop["tolerance"] = rule.tolerance;
     for (const std::string& name : rule.series) {
-      const coupling::StopCheck c = coupling::describe_known(s.series.named(name), time_.coupling_interval(),
+      const coupling::StopCheck c = coupling::describe_known(s.series.named(name), sample_spacing(s, time_, scene_.coupling.adaptive),
                                                              stop_rule(scene_));
       const coupling::MeanEstimate& e = c.estimate;
       stop["series"][name] = {{"known", c.known},

@@ -1,5 +1,7 @@
 #include "app/scene.hpp"
 
+#include "app/guards.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -169,6 +171,19 @@ std::vector<ParticleSpec> read_bed(const std::string& path) {
   return out;
 }
 
+/// The dem.stiffness the saved bed at `path` was made with (its run's scene, the attribute
+/// `scene` of bed.h5), or 0 when it does not say.
+double saved_stiffness(const std::string& path) {
+  try {
+    const YAML::Node doc = YAML::Load(plumbing::read_attribute(path, "scene"));
+    if (!doc.IsMap()) return 0.0;
+    const YAML::Node k = doc["dem"] ? doc["dem"]["stiffness"] : YAML::Node();
+    return k ? k.as<double>() : 1e4;  // the key's default, then and now
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
 /// The counts a run derives from the scene, checked before it starts: the coupling steps
 /// (time is counted in 64-bit ticks, several per step) and the size of its largest message.
 void check_counts(const Scene& s) {
@@ -248,9 +263,10 @@ Scene read(SceneReader& r) {
   s.dem.skin = r.number({"dem.skin", 0.0, 0.0, 1.0, false, "m",
                          "neighbour-list skin; 0: the DEM's default (0.1 x the largest diameter)"});
   s.dem.rotation = r.boolean({"dem.rotation", true, "particles spin; false freezes every spin (blocks that slide)"});
-  s.dem.time_step = r.number({"dem.time_step", 0.0, 0.0, 1.0, false, "s",
-                              "DEM step; 0: time_step_fraction x contact time, fitted to the coupling interval "
-                              "(the DEM service checks it against its stable bound)"});
+  s.dem.time_step = r.number_or_auto({"dem.time_step", 0.0, 0.0, 1.0, false, "s",
+                                      "DEM step; auto (or 0): time_step_fraction x contact time, fitted to the "
+                                      "coupling interval (the DEM service checks it against its stable bound)"},
+                                     true).value_or(0.0);
   s.dem.time_step_fraction = r.number({"dem.time_step_fraction", 0.05, 0.0, 0.2, true, "",
                                        "automatic DEM step as a fraction of the contact time t_c"});
   const char* faces[6] = {"dem.walls.x_min", "dem.walls.x_max", "dem.walls.y_min",
@@ -289,6 +305,7 @@ Scene read(SceneReader& r) {
       if (!s.particles.empty())
         throw InputError("particles.file", "give either a saved bed or particles.list / particles.fill, not both");
       s.particles = read_bed(s.particles_file);
+      s.saved_bed_stiffness = saved_stiffness(s.particles_file);
       for (std::size_t i = 0; i < s.particles.size() && file_fine > 0.0; ++i) {
         if (file_fine > s.particles[i].diameter * (1.0 + 1e-12))
           throw InputError("particles.file_fine_diameter", "exceeds the saved particles' diameter");
@@ -316,8 +333,26 @@ Scene read(SceneReader& r) {
     }
   }
 
-  s.coupling.interval = r.number({"coupling.interval", 1e-3, 0.0, 1.0, true, "s",
-                                  "coupling step = fluid step; a whole number of DEM steps"});
+  const std::optional<double> interval = r.number_or_auto(
+      {"coupling.interval", std::nullopt, 0.0, 1.0, true, "s",
+       "coupling step = fluid step, a whole number of DEM steps; auto: chosen at the start from the stability "
+       "criteria (docs/STABILITY.md) below coupling.max_interval, and halved or restored during the run as the "
+       "gas CFL and the particle travel grow or fall"},
+      true);
+  s.coupling.max_interval = r.number({"coupling.max_interval", 4e-3, 0.0, 1.0, true, "s",
+                                      "the longest interval `auto` chooses; the shortest is 1/16 of it"});
+  s.coupling.adaptive = !interval.has_value();
+  s.coupling.interval = interval.value_or(s.coupling.max_interval);
+  if (s.coupling.adaptive && s.dem.time_step > 0.0 && !r.describing()) {
+    // A given DEM step: the longest interval of whole multiples of 2^levels steps.
+    const double block = s.dem.time_step * static_cast<double>(1 << kIntervalLevels);
+    const double blocks = std::floor(s.coupling.max_interval / block * (1.0 + 1e-12));
+    if (blocks < 1.0)
+      throw InputError("coupling.max_interval", "must hold at least " + std::to_string(1 << kIntervalLevels) +
+                                                    " DEM steps (dem.time_step = " + std::to_string(s.dem.time_step) +
+                                                    " s) for coupling.interval: auto");
+    s.coupling.interval = blocks * block;
+  }
   s.coupling.drag_law = r.text({"coupling.drag_law", "single_sphere_dalla_valle",
                                 coupling::drag_laws().names(), "drag law"});
   // dem_only is not a choice: a scene without gas gets it.

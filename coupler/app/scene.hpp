@@ -90,9 +90,14 @@ struct Scene {
   /// The initial particles: the explicit list, then the lattice fill, or a saved bed.
   std::vector<ParticleSpec> particles;
   std::string particles_file;        ///< the saved bed they were read from ("" if none)
+  double saved_bed_stiffness = 0.0;  ///< the dem.stiffness that bed was made with [N/m]; 0: unknown
 
   struct Coupling {
-    double interval = 1e-3;          ///< coupling step = fluid step [s]
+    /// Coupling step = fluid step [s]; with `adaptive`, the longest (coupling.max_interval),
+    /// which the run divides by 2^level (guards.hpp, choose_interval and IntervalControl).
+    double interval = 1e-3;
+    bool adaptive = false;           ///< coupling.interval: auto
+    double max_interval = 4e-3;      ///< coupling.max_interval [s]
     std::string drag_law = "single_sphere_dalla_valle";
     std::string scheme = "serial";   ///< serial (staggered) | parallel (Jacobi)
     bool linearised_drag = false;    ///< DEM re-evaluates beta_i (u_i - v) every substep

@@ -80,6 +80,20 @@ struct GasHoldState {
   Tick held_since = -1;                                ///< start of the present hold; -1: none
 };
 
+/// An automatic coupling interval (coupling.interval: auto; guards.hpp IntervalControl):
+/// the interval is max_interval / 2^level.
+struct IntervalState {
+  int level = 0;         ///< of the next step
+  int start_level = 0;   ///< chosen at the start; never exceeded
+  int calm_steps = 0;    ///< consecutive steps below IntervalControl::kLow
+  std::size_t halvings = 0, restores = 0;  ///< changes over the run
+};
+
+struct CouplerState;
+/// The spacing of the bed series' samples for their statistics [s]: the coupling interval,
+/// or with an automatic one (`adaptive`) its mean over the run so far.
+double sample_spacing(const CouplerState& s, const TimeBase& time, bool adaptive);
+
 struct CouplerState {
   Tick tick = 0;  ///< simulated time, in ticks of the DEM step
   std::size_t coupling_steps = 0;
@@ -97,6 +111,12 @@ struct CouplerState {
   CouplerCosts costs;
   SkipCounts skipped;
   GasHoldState hold;
+  IntervalState interval;
 };
+
+inline double sample_spacing(const CouplerState& s, const TimeBase& time, bool adaptive) {
+  if (!adaptive || s.coupling_steps == 0) return time.coupling_interval();
+  return time.seconds(s.tick) / static_cast<double>(s.coupling_steps);
+}
 
 }  // namespace cgc::coupler

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/spring_dashpot.hpp"
 #include "core/vec3.hpp"
 #include "dem/contact.hpp"
 #include "dem/solver.hpp"
@@ -33,12 +34,8 @@ struct LinearSpringDashpot {
     double c_n = 0.0;  ///< C_n = 2 zeta sqrt(k_n m_eff) [kg/s]
   };
 
-  /// Damping ratio zeta = -ln e / sqrt(pi^2 + ln^2 e) that gives restitution `e` in (0, 1]
-  /// (PAPER.md §2; e.g. Tsuji, Tanaka & Ishida 1992).
-  static double damping_ratio(double restitution) {
-    const double le = std::log(restitution);
-    return -le / std::sqrt(std::numbers::pi * std::numbers::pi + le * le);
-  }
+  /// Damping ratio zeta that gives restitution `e` in (0, 1] (core/spring_dashpot.hpp).
+  static double damping_ratio(double restitution) { return spring_dashpot::damping_ratio(restitution); }
 
   /// Normal damping C_n = 2 zeta sqrt(k_n m_eff) [kg/s] of a contact of effective mass
   /// `m_eff` [kg] (PAPER.md §2); a wall contact has m_eff = m.
@@ -49,8 +46,7 @@ struct LinearSpringDashpot {
   /// Contact duration t_c = pi / (omega_0 sqrt(1 - zeta^2)), omega_0 = sqrt(k_n / m_eff)
   /// [s], of a contact of effective mass `m_eff` [kg] (PAPER.md §2).
   static double contact_time(const ContactParams& c, double m_eff) {
-    const double zeta = damping_ratio(c.restitution);
-    return std::numbers::pi / (std::sqrt(c.k_n / m_eff) * std::sqrt(1.0 - zeta * zeta));
+    return spring_dashpot::contact_time(c.k_n, c.restitution, m_eff);
   }
 
   /// The largest step [s] the solver's scheme is stable at in a dense monodisperse packing
@@ -69,11 +65,7 @@ struct LinearSpringDashpot {
     // x = -tau^2 a / 4 (from the position update), and the acceleration update then gives
     // tau^2 / 4 + 2 zeta tau - 1 = 0.
     const double m_min = lightest_mass(particles, "stable_time_step");
-    constexpr double kNeighbours = 12.0;
-    const double k = std::max(c.k_n, 3.5 * c.k_t_ratio * c.k_n);
-    const double omega_max = std::sqrt(2.0 * kNeighbours * k / m_min);
-    const double zeta = damping_ratio(c.restitution);
-    return 2.0 * (std::sqrt(1.0 + 4.0 * zeta * zeta) - 2.0 * zeta) / omega_max;
+    return spring_dashpot::stable_step(c.k_n, c.k_t_ratio, c.restitution, m_min);
   }
 
   /// Derives the law from the user's parameters.

@@ -162,8 +162,11 @@ struct StepChoice {
 /// params.dt is ignored. t_c is the contact time of the two lightest particles
 /// (m_eff = m_min / 2), the bound stable_time_step(); the contact parameters and the law's
 /// name are checked first (checked_law, contact.hpp), and `fraction` must be in (0, 1].
+/// `steps_multiple` > 1: with `fraction`, the steps per interval are rounded up to a
+/// multiple of it; with `time_step`, they must be one (InputError on "dem.time_step").
 StepChoice choose_time_step(const Params& params, const std::vector<Particle>& particles,
-                            double coupling_interval, double time_step, double fraction);
+                            double coupling_interval, double time_step, double fraction,
+                            Tick steps_multiple = 1);
 
 /// The DEM solver: velocity-Verlet integration of translation and rotation with the
 /// contact law `params.contact_law` (contact.hpp), cell + Verlet-list neighbour search and

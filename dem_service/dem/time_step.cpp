@@ -34,7 +34,8 @@ double default_time_step(const Params& params, const std::vector<Particle>& part
 }
 
 StepChoice choose_time_step(const Params& params, const std::vector<Particle>& particles,
-                            double coupling_interval, double time_step, double fraction) {
+                            double coupling_interval, double time_step, double fraction,
+                            Tick steps_multiple) {
   // The same choice, numbers and messages as the coupler made it before (coupler/scene.cpp
   // time_base()). The coupler took the masses as density * pi / 6 * d^3; the lightest mass
   // here is the solver's density * 4/3 * pi * r^3, which may differ in the last bit. Only
@@ -72,6 +73,8 @@ StepChoice choose_time_step(const Params& params, const std::vector<Particle>& p
     }
     choice.steps_per_interval =
         static_cast<Tick>(std::ceil(coupling_interval / dt0 * (1.0 - 1e-12)));
+    if (steps_multiple > 1)
+      choice.steps_per_interval = (choice.steps_per_interval + steps_multiple - 1) / steps_multiple * steps_multiple;
     choice.dt = coupling_interval / static_cast<double>(choice.steps_per_interval);
   } else {
     if (time_step > bound) {
@@ -81,6 +84,12 @@ StepChoice choose_time_step(const Params& params, const std::vector<Particle>& p
     }
     choice.dt = time_step;
     choice.steps_per_interval = whole_steps(coupling_interval, choice.dt, "coupling.interval");
+    if (steps_multiple > 1 && choice.steps_per_interval % steps_multiple != 0) {
+      msg << "coupling.interval / dem.time_step = " << choice.steps_per_interval << " steps, not a multiple of "
+          << steps_multiple << " (an automatic interval halves it); give a dem.time_step that divides "
+          << coupling_interval / static_cast<double>(steps_multiple) << " s";
+      throw InputError("dem.time_step", msg.str());
+    }
   }
   return choice;
 }

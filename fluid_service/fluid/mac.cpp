@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -37,13 +38,20 @@ StepReport Mac::advance(double t, double dt, const Exchange& ex) {
   if (!have_old_) eps_old_ = ex.porosity;  // no porosity change on the first step
 
   exchange_to_faces(mg_, ex, fx_);
-  growth_ = predict(mg_, options_, dt, u_, fx_, uhat_, a_);
+  WorstFace worst;
+  growth_ = predict(mg_, options_, dt, u_, fx_, uhat_, a_, &worst);
   if (!(growth_ <= 1.0 + 1e-9)) {
+    // The factor is about 2 W - 1 for W the weights of the explicit update (proportional
+    // to dt): W < 1, i.e. a step below dt 2 / (g + 1), passes.
+    const double pass = dt * 2.0 / (growth_ + 1.0);
     std::ostringstream o;
     o << step_name(steps_, t, dt) << ": the explicit terms would grow by a factor " << growth_
       << " > 1 per step (convective CFL, viscous number"
       << (options_.implicit_exchange ? "" : " and the explicit exchange beta dt / (rho eps)")
-      << " too large); reduce the fluid step";
+      << " too large) at the " << "xyz"[worst.axis] << "-face (" << worst.face[0] << ", " << worst.face[1] << ", "
+      << worst.face[2] << "), gas velocity " << u_[static_cast<std::size_t>(worst.axis)][mg_.faces[static_cast<std::size_t>(worst.axis)].index(worst.face)]
+      << " m/s; reduce the fluid step: coupling.interval below " << std::setprecision(3) << pass
+      << " s, or coupling.interval: auto";
     throw RunError(o.str());
   }
 

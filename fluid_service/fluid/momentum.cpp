@@ -53,7 +53,7 @@ void exchange_to_faces(const MacGrid& mg, const Exchange& ex, FaceExchange& out)
 }
 
 double predict(const MacGrid& mg, const MomentumOptions& opt, double dt, const FaceArrays& u,
-               const FaceExchange& fx, FaceArrays& uhat, FaceArrays& a_out) {
+               const FaceExchange& fx, FaceArrays& uhat, FaceArrays& a_out, WorstFace* worst) {
   const double rho = opt.density, mu = opt.viscosity;
   double growth = 0.0;
   for (std::size_t d = 0; d < 3; ++d) {
@@ -74,6 +74,7 @@ double predict(const MacGrid& mg, const MomentumOptions& opt, double dt, const F
 
     std::vector<double> growth_rows(
         static_cast<std::size_t>(fam.n[1]) * static_cast<std::size_t>(fam.n[2]), 0.0);
+    std::vector<Index3> worst_in_row(growth_rows.size());
     for_each_face(fam, [&](const Index3& c) {
       const std::size_t f = fam.index(c);
       if (!solved_face(mg, static_cast<int>(d), c[d])) {
@@ -164,12 +165,18 @@ double predict(const MacGrid& mg, const MomentumOptions& opt, double dt, const F
         uhat[d][f] = (rhs_explicit - beta * uf) / mass;
         g = std::abs(1.0 - w_diag - b) + w_off;
       }
-      double& row =
-          growth_rows[static_cast<std::size_t>(c[1]) +
-                      static_cast<std::size_t>(fam.n[1]) * static_cast<std::size_t>(c[2])];
-      row = std::max(row, g);
+      const std::size_t r =
+          static_cast<std::size_t>(c[1]) + static_cast<std::size_t>(fam.n[1]) * static_cast<std::size_t>(c[2]);
+      if (g > growth_rows[r]) {
+        growth_rows[r] = g;
+        worst_in_row[r] = c;
+      }
     });
-    for (double g : growth_rows) growth = std::max(growth, g);
+    for (std::size_t r = 0; r < growth_rows.size(); ++r)
+      if (growth_rows[r] > growth) {  // the first row of the largest: the same on any thread count
+        growth = growth_rows[r];
+        if (worst) *worst = {static_cast<int>(d), worst_in_row[r]};
+      }
   }
   return growth;
 }

@@ -60,7 +60,12 @@ inline bool solved_face(const MacGrid& mg, int axis, int index_along_axis) {
 /// dt mu eps_+- / (rho eps h_e^2)), W_self the weight taken from the face itself (the same
 /// plus (1 - g) times that of a ghost neighbour of value g u), B = beta dt / (rho eps) on
 /// the explicit (e) or the implicit (i) side. The step does not amplify while it is <= 1.
+/// `worst`, when given, receives the face of the largest factor.
+struct WorstFace {
+  int axis = 0;          ///< 0 x, 1 y, 2 z
+  std::array<int, 3> face{0, 0, 0};  ///< its (i, j, k) in its family
+};
 double predict(const MacGrid& mg, const MomentumOptions& opt, double dt, const FaceArrays& u,
-               const FaceExchange& fx, FaceArrays& uhat, FaceArrays& a);
+               const FaceExchange& fx, FaceArrays& uhat, FaceArrays& a, WorstFace* worst = nullptr);
 
 }  // namespace cgc::fluid

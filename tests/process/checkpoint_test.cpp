@@ -54,6 +54,12 @@ const Case kCases[] = {
      " --set run.duration=0.012 --set run.checkpoint_interval=0.002 --set output.frame_interval=0.004"
      " --set fluid.cells=[32,108,32] --set coupling.interval=5e-4",
      "checkpoint at t = 0.006"},
+    // An automatic coupling interval (guards.hpp IntervalControl) that halves early at 3 m/s:
+    // its level crosses the checkpoint with the rest of the coupler's state.
+    {"auto_interval",
+     " --set run.duration=0.2 --set run.checkpoint_interval=0.04 --set output.frame_interval=0.04"
+     " --set coupling.interval=auto --set coupling.max_interval=4e-3 --set gas.inflow_velocity=3.0",
+     "checkpoint at t = 0.12"},
 };
 
 std::string bed_args(const Case& c) { return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml" + c.sets; }
@@ -86,6 +92,10 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   EXPECT_EQ(compare(whole, cut), "");
   if (std::string(c.name) == "fine_gas") {  // the image in parts
     EXPECT_NE(read_file(cut + "/fluid.log").find("in 2 parts"), std::string::npos) << read_file(cut + "/fluid.log");
+  }
+  if (std::string(c.name) == "auto_interval") {  // the interval changed before the checkpoint
+    const std::string s = read_file(cut + "/summary.json");
+    EXPECT_GT(json_number(s, "halvings", "automatic_interval"), 0.0) << s;
   }
   if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
     const std::string s = read_file(cut + "/summary.json");

@@ -1,0 +1,363 @@
+#include "app/guards.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/grid.hpp"
+#include "core/log.hpp"
+#include "core/sphere.hpp"
+#include "core/spring_dashpot.hpp"
+#include "coupling/drag.hpp"
+#include "coupling/mapping.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+Grid grid_of(const Scene& s) { return {s.fluid.cells[0], s.fluid.cells[1], s.fluid.cells[2], s.box_lo, s.box_hi}; }
+Vec3 cell_size(const Scene& s) { return grid_of(s).spacing(); }
+
+/// The fastest superficial inflow of the run [m/s].
+double peak_inflow(const Scene& s) {
+  double v = s.gas.inflow_velocity;
+  for (const auto& [t, u] : s.gas.inflow_schedule) v = std::max(v, u);
+  return v;
+}
+
+
+/// Rounds down to 3 significant digits (a value that passes stays passing).
+double round_down(double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) return v;
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
+  return std::floor(v / p) * p;
+}
+double round_up(double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) return v;
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
+  return std::ceil(v / p) * p;
+}
+
+/// "key <= X unit": the value of `key` (now `now`) at which a criterion proportional to
+/// it falls to `target` (`power`: value ~ key^power).
+std::string scaled(const std::string& key, double now, double value, double target, double power,
+                   const char* unit) {
+  const double at = now * std::pow(target / value, 1.0 / power);
+  return key + (power > 0 ? " <= " : " >= ") + num(power > 0 ? round_down(at) : round_up(at)) + unit;
+}
+
+}  // namespace
+
+std::string Criterion::line() const {
+  std::ostringstream o;
+  o << quantity << " = " << num(value) << " (warn above " << num(warn);
+  if (limit > 0.0) o << ", refused above " << num(limit);
+  o << "; " << key << "): " << basis;
+  if (warns() && !pass.empty()) o << "; passes at " << pass;
+  return o.str();
+}
+
+GuardInputs estimate_inputs(const Scene& s) {
+  GuardInputs in;
+  in.interval = s.coupling.interval;
+  double volume = 0.0, top = s.box_lo.y, m_min = 0.0;
+  for (const ParticleSpec& p : s.particles) {
+    const double r = 0.5 * p.diameter;
+    volume += sphere_volume(r);
+    top = std::max(top, p.position.y + r);
+    const double m = sphere_mass(p.density, r);
+    m_min = m_min == 0.0 ? m : std::min(m_min, m);
+    in.max_speed = std::max(in.max_speed, norm(p.velocity));
+  }
+  in.bed_height = top - s.box_lo.y;
+  const double area = (s.box_hi.x - s.box_lo.x) * (s.box_hi.z - s.box_lo.z);
+  in.packing = in.bed_height > 0.0 ? std::min(1.0, volume / (area * in.bed_height)) : 0.0;
+  if (s.dem.contact_law == "linear_spring_dashpot" && m_min > 0.0) {
+    const double k = s.dem.contact_k_n();
+    in.contact_time = spring_dashpot::contact_time(k, s.dem.restitution, 0.5 * m_min);
+    in.stable_step = spring_dashpot::stable_step(k, s.dem.k_t_ratio, s.dem.restitution, m_min);
+    in.dt = s.dem.time_step > 0.0 ? s.dem.time_step : s.dem.time_step_fraction * in.contact_time;
+    in.step_source = "the linear spring-dashpot's closed forms (the DEM fits its step to the interval at the start)";
+  }
+  return in;
+}
+
+GuardInputs run_inputs(const Scene& s, const DemStep& step, const DemState& p, double interval) {
+  GuardInputs in = estimate_inputs(s);  // the speeds of the scene's particles
+  in.dt = step.time_step;
+  in.contact_time = step.contact_time;
+  in.stable_step = step.stable_time_step;
+  in.step_source = "the DEM's answer";
+  in.interval = interval;
+  in.packing = p.bulk_packing_fraction;
+  in.bed_height = p.bed_height;
+  return in;
+}
+
+std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
+  std::vector<Criterion> out;
+  const double g = norm(s.dem.gravity);
+  const double fall = std::max(0.0, s.box_hi.y - s.box_lo.y - in.bed_height);
+  const bool gas = s.needs_fluid();
+  const double v0 = gas ? peak_inflow(s) : 0.0;
+  const double eps_bed = std::clamp(1.0 - in.packing, 0.05, 1.0);
+  const double dt_couple = in.interval;
+
+  if (in.contact_time > 0.0) {
+    Criterion c{"DEM step / contact time", in.dt / in.contact_time, 0.1, in.stable_step / in.contact_time,
+                s.dem.time_step > 0.0 ? "dem.time_step" : "dem.time_step_fraction", "", "", false};
+    c.basis = "t_c = " + num(in.contact_time) + " s of the lightest pair, from " + in.step_source +
+              "; the limit is the stable step of a dense packing (" + num(in.stable_step) +
+              " s); below 0.1 the bed's answer does not move (docs/STABILITY.md)";
+    c.pass = s.dem.time_step > 0.0 ? "dem.time_step <= " + num(round_down(0.1 * in.contact_time)) + " s"
+                                   : "dem.time_step_fraction <= 0.1";
+    out.push_back(c);
+
+    // The deepest impact: the largest grain (overlap / d grows as sqrt(d)) onto a wall
+    // (m_eff = m), at the fastest of its start speed, a fall through the empty box and the
+    // inflow (the gas carries grains up to about its superficial speed).
+    const double speed = std::max({in.max_speed, std::sqrt(2.0 * g * fall), v0});
+    double worst = 0.0;
+    for (const ParticleSpec& p : s.particles) {
+      const double m = sphere_mass(p.density, 0.5 * p.diameter);
+      worst = std::max(worst, spring_dashpot::peak_overlap(s.dem.contact_k_n(), s.dem.restitution, m, speed) / p.diameter);
+    }
+    Criterion o{"peak overlap / diameter", worst, RunWatch::kOverlapWarn, RunWatch::kOverlapLimit, "dem.stiffness",
+                "", "", false};
+    o.basis = "a head-on wall impact of the largest grain at " + num(speed) +
+              " m/s (the fastest of its start speed, a fall of " + num(fall) + " m through the empty box and the peak inflow)";
+    o.pass = scaled("dem.stiffness", s.dem.k_n, worst, o.warn, -0.5, " N/m");
+    out.push_back(o);
+  }
+
+  if (s.saved_bed_stiffness > 0.0) {
+    // A saved bed keeps the overlaps of the stiffness it settled at: at k times that, each
+    // contact pushes with k times the force that held it, and the bed pops (stiffer) or
+    // sinks (softer) at the start before it re-packs; what the run then measures is that
+    // restart (docs/STABILITY.md, the contact map: +5% on the fixed-bed gradient at 10x).
+    const double ratio = std::max(s.dem.k_n / s.saved_bed_stiffness, s.saved_bed_stiffness / s.dem.k_n);
+    Criterion r{"stiffness against the saved bed's", ratio, 2.0, 0.0, "dem.stiffness", "", "", false};
+    r.basis = "particles.file was settled at dem.stiffness = " + num(s.saved_bed_stiffness) + " N/m, this run has " +
+              num(s.dem.k_n) + " N/m (the larger over the smaller)";
+    r.pass = "dem.stiffness = " + num(s.saved_bed_stiffness) + " N/m, or a bed settled again at this stiffness";
+    out.push_back(r);
+  }
+
+  if (gas) {
+    const Vec3 h = cell_size(s);
+    const double h_min = std::min({h.x, h.y, h.z});
+    const double nu = s.gas.viscosity / s.gas.density;
+    const double visc = 2.0 * nu * (1.0 / (h.x * h.x) + 1.0 / (h.y * h.y) + 1.0 / (h.z * h.z));
+    // Above the bed the gas runs at the superficial inflow and nothing damps it: the
+    // explicit terms of the gas step grow when dt (v0 / h_y + 2 nu sum 1/h^2) > 1
+    // (fluid_service/fluid/momentum.cpp, the growth factor its own guard stops at).
+    const double free_rate = v0 / h.y + visc;
+    Criterion f{"gas CFL above the bed", dt_couple * free_rate, 0.5, 1.0, "coupling.interval", "", "", true};
+    f.basis = "interval x (v0 / h_y + 2 nu sum 1/h^2) with v0 = " + num(v0) + " m/s, h_y = " + num(h.y) +
+              " m; the gas step's growth factor passes 1 above 1";
+    f.pass = "coupling.interval <= " + num(round_down(f.warn / free_rate)) + " s";
+    out.push_back(f);
+    // In the bed the gas runs at v0 / eps: where the drag holds it, the implicit exchange
+    // damps it; in bubbles and channels it does not (the bubbling 6 mm bed stopped at 1.8).
+    const double bed_rate = v0 / (eps_bed * h.y) + visc;
+    Criterion b{"gas CFL in the bed (interstitial)", dt_couple * bed_rate, 1.0, 0.0, "coupling.interval", "", "", true};
+    b.basis = "interval x v0 / (eps h_y) with the bed's porosity eps = " + num(eps_bed) +
+              "; bubbles carry gas at about this speed, where the drag no longer damps it";
+    b.pass = "coupling.interval <= " + num(round_down(b.warn / bed_rate)) + " s";
+    out.push_back(b);
+
+    const double speed = std::max({in.max_speed, std::sqrt(2.0 * g * fall), v0});
+    Criterion t{"particle travel per interval / cell", dt_couple * speed / h_min, 0.5, 0.0, "coupling.interval", "", "", true};
+    t.basis = "interval x " + num(speed) + " m/s (the impact speed above) / the smallest cell " + num(h_min) +
+              " m: the porosity and drag lag the grains by this fraction of a cell";
+    t.pass = "coupling.interval <= " + num(round_down(0.5 * h_min / speed)) + " s";
+    out.push_back(t);
+
+    // The drag relaxation time of the fine grain (a coarse grain relaxes like it,
+    // coarse_grain.hpp): tau_p = m_f / beta_f at the bed's porosity and the slip of a
+    // grain at rest in the interstitial gas. A force held over an interval relaxes the
+    // slip by interval / tau_p: beyond 1 it overshoots, beyond 2 it grows.
+    const coupling::DragLaw law = coupling::drag_laws().make(s.coupling.drag_law, "coupling.drag_law");
+    const coupling::GasProps props{s.gas.density, s.gas.viscosity};
+    double tau = std::numeric_limits<double>::infinity();
+    for (const ParticleSpec& p : s.particles) {
+      const double m_f = sphere_mass(p.density, 0.5 * p.fine_diameter);
+      const double beta = law.beta_p({p.fine_diameter, eps_bed, v0 / eps_bed}, props);
+      if (beta > 0.0) tau = std::min(tau, m_f / beta);
+    }
+    if (std::isfinite(tau)) {
+      const bool lin = s.coupling.linearised_drag;
+      const double step = lin ? in.dt : dt_couple;
+      Criterion r{lin ? "DEM step / tau_p (linearised drag)" : "coupling interval / tau_p", step / tau, 1.0, 2.0,
+                  lin ? "dem.time_step_fraction" : "coupling.interval", "", "", !lin};
+      r.basis = "tau_p = m_f / beta_f = " + num(tau) + " s (" + s.coupling.drag_law + " at eps = " + num(eps_bed) +
+                ", slip " + num(v0 / eps_bed) + " m/s); a drag held over the step relaxes the slip by this: beyond 2 it grows";
+      r.pass = lin ? "a DEM step <= " + num(round_down(tau)) + " s" : "coupling.interval <= " + num(round_down(tau)) + " s or coupling.linearised_drag: true";
+      out.push_back(r);
+    }
+
+    double d_max = 0.0;
+    for (const ParticleSpec& p : s.particles) d_max = std::max(d_max, p.diameter);
+    const Grid grid = grid_of(s);
+    const std::string scheme =
+        s.coupling.porosity_scheme == "auto" ? coupling::recommended_scheme(grid, d_max) : s.coupling.porosity_scheme;
+    const double ratio = grid.cell_volume() / sphere_volume(0.5 * d_max);
+    // Reported as particle volume / cell volume, so that larger is worse like the others.
+    const bool centre = scheme == "centre";
+    Criterion v{"particle volume / cell volume (" + scheme + " porosity)", 1.0 / ratio, centre ? 0.1 : 1.0,
+                centre ? 1.0 : 0.0, centre ? "coupling.porosity_scheme" : "fluid.cells", "", "", false};
+    v.basis = "the largest grain (" + num(d_max) + " m) against a cell: a cell holds " + num(ratio) +
+              " of them; the centre scheme puts a whole grain in one cell";
+    v.pass = centre ? "coupling.porosity_scheme: smoothed" : "fewer fluid.cells";
+    out.push_back(v);
+  }
+  return out;
+}
+
+void enforce(const std::vector<Criterion>& criteria) {
+  const Criterion* refused = nullptr;
+  for (const Criterion& c : criteria) {
+    if (c.refused()) {
+      log::error("guard: ", c.line());
+      if (!refused) refused = &c;
+    } else if (c.warns()) {
+      log::warn("guard: ", c.line());
+    } else {
+      log::info("guard: ", c.line());
+    }
+  }
+  if (refused)
+    throw InputError(refused->key, refused->quantity + " is " + num(refused->value) + ", above its limit " +
+                                       num(refused->limit) + (refused->pass.empty() ? "" : "; passes at " + refused->pass));
+}
+
+int start_level(const Scene& s, GuardInputs in) {
+  for (int level = 0; level < kIntervalLevels; ++level) {
+    in.interval = s.coupling.max_interval / static_cast<double>(1 << level);
+    bool calm = true;
+    for (const Criterion& c : assess(s, in)) calm = calm && !(c.interval_bound && c.warns());
+    if (calm) return level;
+  }
+  return kIntervalLevels;
+}
+
+RunWatch::RunWatch(const Scene& scene) : scene_(scene) {
+  const Vec3 h = cell_size(scene);
+  h_min_ = std::min({h.x, h.y, h.z});
+}
+
+Watched RunWatch::check(const CouplerState& state, std::size_t step, double time, double interval) {
+  Watched w;
+  const DemState& p = state.particles;
+  auto where = [&] {
+    std::ostringstream o;
+    o << "coupling step " << step << " (t = " << time << " s)";
+    return o.str();
+  };
+  const auto check_particle = [&](std::size_t i) {
+    const Vec3& x = p.position[i];
+    const Vec3& v = p.velocity[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) || !std::isfinite(v.x) ||
+        !std::isfinite(v.y) || !std::isfinite(v.z)) {
+      std::ostringstream o;
+      o << "non-finite particle " << i << " at " << where() << ": position (" << x.x << ", " << x.y << ", " << x.z
+        << ") m, velocity (" << v.x << ", " << v.y << ", " << v.z << ") m/s";
+      throw RunError(o.str());
+    }
+    static const char* faces[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+    for (int k = 0; k < 3; ++k)
+      for (int side = 0; side < 2; ++side) {
+        const bool out = side == 0 ? x[k] < scene_.box_lo[k] : x[k] > scene_.box_hi[k];
+        if (out && scene_.dem.walls[static_cast<std::size_t>(2 * k + side)]) {
+          std::ostringstream o;
+          o << "particle " << i << " went through the wall dem.walls." << faces[2 * k + side] << " at " << where()
+            << ": its centre is at (" << x.x << ", " << x.y << ", " << x.z << ") m, moving at " << norm(v)
+            << " m/s (a contact too soft for the impact: raise dem.stiffness or lower the DEM step)";
+          throw RunError(o.str());
+        }
+      }
+    const double speed = norm(v);
+    if (speed * interval / h_min_ > w.travel) {
+      w.travel = speed * interval / h_min_;
+      w.particle = i;
+    }
+  };
+  if (p.partial) {
+    for (std::uint32_t i : p.changed) check_particle(i);
+  } else {
+    for (std::size_t i = 0; i < p.position.size(); ++i) check_particle(i);
+  }
+  if (p.max_overlap_ratio > kOverlapLimit || !std::isfinite(p.max_overlap_ratio)) {
+    std::ostringstream o;
+    o << "the largest contact overlap is " << p.max_overlap_ratio << " of a diameter at " << where()
+      << ", above the limit " << kOverlapLimit << " (dem.stiffness too low for the impacts, or the DEM step too long)";
+    throw RunError(o.str());
+  }
+  if (p.max_overlap_ratio > kOverlapWarn && !warned_overlap_) {
+    warned_overlap_ = true;
+    log::warn("guard: the largest contact overlap reached ", p.max_overlap_ratio, " of a diameter at ", where(),
+              " (warn above ", kOverlapWarn, ", stopped above ", kOverlapLimit, "; dem.stiffness)");
+  }
+  const GasState& gas = state.gas;
+  if (!gas.velocity.empty()) {
+    const Vec3 h = cell_size(scene_);
+    const Grid grid = grid_of(scene_);
+    for (std::size_t c = 0; c < gas.velocity.size(); ++c) {
+      const Vec3& u = gas.velocity[c];
+      const double pr = gas.pressure[c];
+      if (!std::isfinite(u.x) || !std::isfinite(u.y) || !std::isfinite(u.z) || !std::isfinite(pr)) {
+        const auto ijk = grid.ijk(c);
+        std::ostringstream o;
+        o << "non-finite gas in cell (" << ijk[0] << ", " << ijk[1] << ", " << ijk[2] << ") at " << where()
+          << ": velocity (" << u.x << ", " << u.y << ", " << u.z << ") m/s, pressure " << pr << " Pa";
+        throw RunError(o.str());
+      }
+      const double cfl = interval * (std::abs(u.x) / h.x + std::abs(u.y) / h.y + std::abs(u.z) / h.z);
+      if (cfl > w.gas_cfl) {
+        w.gas_cfl = cfl;
+        w.gas_cell = c;
+      }
+    }
+    if (w.gas_cfl > 1.0 && !warned_cfl_ && !scene_.coupling.adaptive) {
+      warned_cfl_ = true;
+      const auto ijk = grid.ijk(w.gas_cell);
+      log::warn("guard: gas CFL ", w.gas_cfl, " in cell (", ijk[0], ", ", ijk[1], ", ", ijk[2], ") at ", where(),
+                " (above 1 the gas step may grow; coupling.interval <= ", round_down(interval / w.gas_cfl * 0.5),
+                " s or auto)");
+    }
+  }
+  return w;
+}
+
+void IntervalControl::update(IntervalState& s, const Watched& w, Tick tick, Tick ticks_max, double dt) {
+  const double worst = std::max(w.gas_cfl, w.travel);
+  const Tick n = ticks_max >> s.level;
+  if (worst > kHigh && s.level < kIntervalLevels) {
+    ++s.level;
+    ++s.halvings;
+    s.calm_steps = 0;
+    log::info("coupling interval halved to ", static_cast<double>(n / 2) * dt, " s at t = ",
+              static_cast<double>(tick) * dt, " s: ", w.gas_cfl >= w.travel ? "gas CFL " : "particle travel ", worst,
+              " > ", kHigh, w.gas_cfl >= w.travel ? " in cell " + std::to_string(w.gas_cell)
+                                                  : " (particle " + std::to_string(w.particle) + ")");
+    return;
+  }
+  s.calm_steps = worst < kLow ? s.calm_steps + 1 : 0;
+  if (s.level > s.start_level && s.calm_steps >= kCalmSteps && tick % (2 * n) == 0) {
+    --s.level;
+    ++s.restores;
+    s.calm_steps = 0;
+    log::info("coupling interval restored to ", static_cast<double>(2 * n) * dt, " s at t = ",
+              static_cast<double>(tick) * dt, " s (gas CFL ", w.gas_cfl, ", particle travel ", w.travel, ")");
+  }
+}
+
+}  // namespace cgc::coupler

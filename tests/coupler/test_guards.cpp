@@ -1,0 +1,279 @@
+// The stability guards (app/guards.hpp): each criterion's value against a number computed
+// here from its own formula or by integrating the physics, each hard limit just below and
+// just above (passes, refused naming the key), the run's watch of every answer, and the
+// automatic interval's halving and restoring.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "app/guards.hpp"
+#include "core/error.hpp"
+#include "scene_fixture.hpp"
+
+namespace cgc::coupler {
+namespace {
+
+using testing::small_scene;
+using testing::state_of;
+
+/// `v` with every digit (std::to_string keeps six decimals).
+std::string exact(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+/// A scene of resolved 6 mm grains (2500 kg/m^3) on 1 cm cells with inflow `v0`.
+Scene bed_scene(double v0, double interval, std::vector<std::string> more = {}) {
+  std::vector<std::string> sets{"gas.inflow_velocity=" + exact(v0),
+                                "coupling.interval=" + exact(interval),
+                                "fluid.cells=[4,8,4]",
+                                "dem.gravity=[0,-9.81,0]",
+                                "coupling.porosity_scheme=smoothed",
+                                "particles.list.0.density=2500",
+                                "particles.list.1.density=2500",
+                                "particles.list.1.fine_diameter=0.006",
+                                "particles.list.2.density=2500"};
+  sets.insert(sets.end(), more.begin(), more.end());
+  return small_scene(sets);
+}
+
+Criterion find(const std::vector<Criterion>& all, const std::string& quantity) {
+  for (const Criterion& c : all)
+    if (c.quantity.rfind(quantity, 0) == 0) return c;
+  throw std::runtime_error("no criterion " + quantity);
+}
+
+/// The InputError's text enforce() throws for `c`, or "" when it passes.
+std::string refusal(const Criterion& c) {
+  try {
+    enforce({c});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Guards, GasCflAboveTheBedIsRefusedJustAboveOne) {
+  // dt (v0 / h_y + 2 nu (3 / h^2)) on 1 cm cells, nu = 1.8e-5 / 1.2: at v0 = 1 m/s the
+  // rate is 100 + 0.9 /s, so 1 is crossed at dt = 1 / 100.9 s.
+  const double rate = 1.0 / 0.01 + 2.0 * (1.8e-5 / 1.2) * 3.0 / (0.01 * 0.01);
+  for (double f : {0.99, 1.01}) {
+    const Scene s = bed_scene(1.0, f / rate);
+    const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL above the bed");
+    EXPECT_NEAR(c.value, f, 1e-9);
+    const std::string why = refusal(c);
+    if (f < 1.0) {
+      EXPECT_EQ(why, "");
+    } else {
+      EXPECT_NE(why.find("coupling.interval"), std::string::npos) << why;
+      EXPECT_NE(why.find("passes at coupling.interval <= "), std::string::npos) << why;
+    }
+  }
+}
+
+TEST(Guards, TheSuggestedIntervalPasses) {
+  const Scene s = bed_scene(2.0, 0.02);
+  const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL above the bed");
+  ASSERT_TRUE(c.refused());
+  const std::string at = c.pass.substr(c.pass.find("<= ") + 3);
+  const Scene fixed = bed_scene(2.0, std::stod(at));
+  EXPECT_FALSE(find(assess(fixed, estimate_inputs(fixed)), "gas CFL above the bed").warns());
+}
+
+TEST(Guards, TheDemStepCriterionIsTheFractionOfTheContactTimeOfTheLightestPair) {
+  // t_c = pi / sqrt(k / m_eff - (C_n / 2 m_eff)^2) for two 6 mm grains of 2500 kg/m^3,
+  // with C_n from e = 0.5 (zeta = -ln e / sqrt(pi^2 + ln^2 e)).
+  const Scene s = bed_scene(0.5, 1e-3, {"dem.time_step_fraction=0.05"});
+  const double m = 2500.0 * std::numbers::pi / 6.0 * 0.006 * 0.006 * 0.006, m_eff = m / 2.0, k = 1e4;
+  const double zeta = -std::log(0.5) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(0.5) * std::log(0.5));
+  const double c_n = 2.0 * zeta * std::sqrt(k * m_eff);
+  const double t_c = std::numbers::pi / std::sqrt(k / m_eff - std::pow(c_n / (2.0 * m_eff), 2));
+  const GuardInputs in = estimate_inputs(s);
+  EXPECT_NEAR(in.contact_time, t_c, 1e-12 * t_c);
+  const Criterion c = find(assess(s, in), "DEM step / contact time");
+  EXPECT_NEAR(c.value, 0.05, 1e-12);
+  EXPECT_NEAR(c.limit, 0.118, 0.001);  // docs/STABILITY.md: refused above 0.118 t_c for e = 0.5
+  EXPECT_EQ(c.key, "dem.time_step_fraction");
+}
+
+TEST(Guards, PeakOverlapMatchesAnIntegratedWallImpactAndIsRefusedAboveAQuarterDiameter) {
+  // Integrate m x'' = -k x - C x' (C = 2 zeta sqrt(k m), a wall contact) from x = 0 at the
+  // impact speed the criterion names, and take the deepest x.
+  const Scene s = bed_scene(3.0, 1e-3, {"dem.stiffness=300"});
+  const GuardInputs in = estimate_inputs(s);
+  const Criterion c = find(assess(s, in), "peak overlap");
+  const double speed = 3.0;  // the inflow, above the start speeds (0) and the fall through the box
+  ASSERT_NE(c.basis.find("at 3 m/s"), std::string::npos) << c.basis;
+  const double m = 2500.0 * std::numbers::pi / 6.0 * 0.006 * 0.006 * 0.006, k = 300.0;
+  const double zeta = -std::log(0.5) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(0.5) * std::log(0.5));
+  const double damp = 2.0 * zeta * std::sqrt(k * m);
+  double x = 0.0, v = speed, deepest = 0.0;
+  const double h = 1e-8;
+  for (int i = 0; i < 10000000 && v > 0.0; ++i) {  // semi-implicit Euler, 1e-8 s steps
+    v += h * (-k * x - damp * v) / m;
+    x += h * v;
+    deepest = std::max(deepest, x);
+  }
+  EXPECT_NEAR(c.value, deepest / 0.006, 1e-4 * c.value);
+  // Soft enough to reach a quarter diameter: refused, naming the stiffness that passes.
+  const double k_quarter = k * std::pow(c.value / 0.25, 2);
+  for (double f : {1.01, 0.99}) {
+    const Scene t = bed_scene(3.0, 1e-3, {"dem.stiffness=" + exact(k_quarter * f)});
+    const Criterion o = find(assess(t, estimate_inputs(t)), "peak overlap");
+    const std::string why = refusal(o);
+    if (f < 1.0) {
+      EXPECT_NE(why.find("dem.stiffness"), std::string::npos) << why;
+    } else {
+      EXPECT_EQ(why, "");
+    }
+  }
+}
+
+TEST(Guards, CouplingIntervalOverTauIsRefusedAboveTwoAndNotWithLinearisedDrag) {
+  const Scene s = bed_scene(0.5, 1e-3);
+  const Criterion c = find(assess(s, estimate_inputs(s)), "coupling interval / tau_p");
+  const double tau = 1e-3 / c.value;
+  const Scene over = bed_scene(0.5, 2.01 * tau > 1.0 ? 1.0 : 2.01 * tau);
+  if (2.01 * tau <= 1.0) {  // within coupling.interval's range
+    const Criterion o = find(assess(over, estimate_inputs(over)), "coupling interval / tau_p");
+    EXPECT_TRUE(o.refused());
+  }
+  // The value scales with the interval: the relaxation the held force applies per step.
+  const Scene twice = bed_scene(0.5, 2e-3);
+  EXPECT_NEAR(find(assess(twice, estimate_inputs(twice)), "coupling interval / tau_p").value, 2.0 * c.value,
+              1e-9 * c.value);
+  const Scene lin = bed_scene(0.5, 1e-3, {"coupling.linearised_drag=true"});
+  const Criterion l = find(assess(lin, estimate_inputs(lin)), "DEM step / tau_p");
+  EXPECT_FALSE(l.interval_bound);
+}
+
+TEST(Guards, AWholeGrainInACellIsRefusedUnderTheCentreScheme) {
+  // 6 mm grains: 1.13e-7 m^3; a 4 mm cell is 6.4e-8 m^3.
+  const Scene s = bed_scene(0.5, 1e-4, {"fluid.cells=[10,20,10]", "coupling.porosity_scheme=centre"});
+  const Criterion c = find(assess(s, estimate_inputs(s)), "particle volume / cell volume");
+  EXPECT_NEAR(c.value, std::numbers::pi / 6.0 * 0.006 * 0.006 * 0.006 / (0.004 * 0.004 * 0.004), 1e-9);
+  EXPECT_NE(refusal(c).find("coupling.porosity_scheme"), std::string::npos);
+  const Scene smooth = bed_scene(0.5, 1e-4, {"fluid.cells=[10,20,10]"});
+  EXPECT_FALSE(find(assess(smooth, estimate_inputs(smooth)), "particle volume / cell volume").refused());
+}
+
+TEST(Guards, TheWatchStopsANonFiniteParticleNamingIt) {
+  const Scene s = small_scene();
+  CouplerState st = state_of(s);
+  RunWatch watch(s);
+  EXPECT_NO_THROW(watch.check(st, 1, 0.001, 1e-3));
+  st.particles.velocity[2].y = std::nan("");
+  try {
+    watch.check(st, 7, 0.007, 1e-3);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("non-finite particle 2 at coupling step 7 (t = 0.007 s)"), std::string::npos) << m;
+  }
+}
+
+TEST(Guards, TheWatchStopsAParticleThroughAWallNamingTheWall) {
+  const Scene s = small_scene();
+  CouplerState st = state_of(s);
+  st.particles.position[1].y = -0.001;  // below y = 0
+  RunWatch watch(s);
+  try {
+    watch.check(st, 3, 0.003, 1e-3);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 1 went through the wall dem.walls.y_min"), std::string::npos)
+        << e.what();
+  }
+  // Without that wall the box is open there: no error (the particle leaves).
+  const Scene open = small_scene({"dem.walls.y_min=false"});
+  RunWatch open_watch(open);
+  EXPECT_NO_THROW(open_watch.check(st, 3, 0.003, 1e-3));
+}
+
+TEST(Guards, TheWatchStopsAnOverlapBeyondAQuarterDiameterAndNonFiniteGas) {
+  const Scene s = small_scene();
+  CouplerState st = state_of(s);
+  RunWatch watch(s);
+  st.particles.max_overlap_ratio = 0.24;
+  EXPECT_NO_THROW(watch.check(st, 1, 0.001, 1e-3));
+  st.particles.max_overlap_ratio = 0.26;
+  EXPECT_THROW(watch.check(st, 2, 0.002, 1e-3), RunError);
+  st.particles.max_overlap_ratio = 0.0;
+  st.gas.pressure[3] = std::numeric_limits<double>::infinity();  // i + nx (j + ny k) = 3: cell (1, 1, 0)
+  try {
+    watch.check(st, 4, 0.004, 1e-3);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite gas in cell (1, 1, 0)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Guards, TheWatchMeasuresTheGasCflAndTheParticleTravel) {
+  const Scene s = small_scene();  // 2 cm cells
+  CouplerState st = state_of(s);
+  st.gas.velocity[5] = Vec3{1.0, -2.0, 0.5};
+  st.particles.velocity[0] = Vec3{0.0, 3.0, 4.0};
+  RunWatch watch(s);
+  const Watched w = watch.check(st, 1, 0.002, 2e-3);
+  EXPECT_NEAR(w.gas_cfl, 2e-3 * (1.0 + 2.0 + 0.5) / 0.02, 1e-12);
+  EXPECT_EQ(w.gas_cell, 5u);
+  EXPECT_NEAR(w.travel, 2e-3 * 5.0 / 0.02, 1e-12);
+  EXPECT_EQ(w.particle, 0u);
+}
+
+TEST(IntervalControl, HalvesAboveTheHighMarkAndRestoresAfterCalmStepsOnAFittingTick) {
+  IntervalState s;
+  const Tick n_max = 64;  // ticks of the longest interval
+  Watched hot;
+  hot.gas_cfl = 0.6;
+  IntervalControl::update(s, hot, 64, n_max, 1e-5);
+  EXPECT_EQ(s.level, 1);
+  IntervalControl::update(s, hot, 96, n_max, 1e-5);
+  EXPECT_EQ(s.level, 2);  // 16 ticks now
+  Watched calm;
+  calm.gas_cfl = 0.1;
+  Tick t = 112;
+  int steps = 0;
+  while (s.level == 2) {
+    IntervalControl::update(s, calm, t, n_max, 1e-5);
+    t += 16;
+    ASSERT_LT(++steps, 100);
+  }
+  EXPECT_GE(steps, IntervalControl::kCalmSteps);
+  EXPECT_EQ((t - 16) % 32, 0);  // restored on a tick where the doubled interval fits
+  // Between the marks nothing changes, and the level never rises above the start level.
+  Watched mid;
+  mid.travel = 0.3;
+  const int level = s.level;
+  for (int i = 0; i < 50; ++i) IntervalControl::update(s, mid, t += 32, n_max, 1e-5);
+  EXPECT_EQ(s.level, level);
+  s = IntervalState{};
+  for (int i = 0; i < 50; ++i) IntervalControl::update(s, calm, 64 * (i + 1), n_max, 1e-5);
+  EXPECT_EQ(s.level, 0);
+  // Never below the shortest interval.
+  for (int i = 0; i < 10; ++i) IntervalControl::update(s, hot, 64 * (i + 1), n_max, 1e-5);
+  EXPECT_EQ(s.level, kIntervalLevels);
+}
+
+TEST(IntervalControl, StartsAtTheLongestIntervalAtWhichNoIntervalCriterionWarns) {
+  // Superficial 2 m/s on 1 cm cells: the gas CFL above the bed passes its warning (0.5) at
+  // 2.5 ms; 4 ms warns, 2 ms does not, so an automatic interval of at most 4 ms starts at
+  // 2 ms, unless the interstitial criterion (v0 / eps) asks for less.
+  const Scene s = bed_scene(2.0, 1e-3, {"coupling.interval=auto", "coupling.max_interval=4e-3"});
+  ASSERT_TRUE(s.coupling.adaptive);
+  GuardInputs in = estimate_inputs(s);
+  const int level = start_level(s, in);
+  in.interval = 4e-3 / (1 << level);
+  for (const Criterion& c : assess(s, in)) EXPECT_FALSE(c.interval_bound && c.warns()) << c.line();
+  in.interval *= 2.0;
+  bool warned = false;
+  for (const Criterion& c : assess(s, in)) warned = warned || (c.interval_bound && c.warns());
+  EXPECT_TRUE(level == 0 || warned);
+}
+
+}  // namespace
+}  // namespace cgc::coupler

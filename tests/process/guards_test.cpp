@@ -1,0 +1,84 @@
+// The stability guards and the automatic coupling interval through the real processes
+// (coupler/app/guards.hpp, docs/STABILITY.md "Guards"): a scene beyond a hard limit is
+// refused at --check and at the start of a run (exit 2, naming the key and a value that
+// passes), a scene just inside it runs; a bed refused at a fixed interval runs through under
+// coupling.interval: auto with the fixed-bed gradient of a short fixed interval, and auto
+// runs are bit-identical on one and two threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "process.hpp"
+
+namespace cgc::test {
+namespace {
+
+std::string tiny_bed() { return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml"; }
+
+// tiny_bed.yaml: 1 cm cells, inflow 0.5 m/s. The gas CFL above the bed,
+// dt (v0 / h_y + 2 nu (3 / h^2)) = dt (50 + 0.9) /s, passes 1 at dt = 19.65 ms.
+TEST(Guards, CheckRefusesAnIntervalJustAboveTheGasLimitAndPassesOneJustBelow) {
+  const Finished above = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=0.0200", 30);
+  EXPECT_EQ(above.status, 2) << above.output;
+  EXPECT_NE(above.output.find("coupling.interval: gas CFL above the bed is 1.02, above its limit 1; passes at "
+                              "coupling.interval <= 0.00982 s"),
+            std::string::npos)
+      << above.output;
+  const Finished below = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=0.0193", 30);
+  EXPECT_EQ(below.status, 0) << below.output;
+  EXPECT_NE(below.output.find("warning: gas CFL above the bed = 0.982"), std::string::npos) << below.output;
+}
+
+TEST(Guards, ARunBeyondAHardLimitIsRefusedBeforeItsFirstStep) {
+  // A contact so soft that a grain striking the base at the inflow speed (or a fall through
+  // the box) goes a quarter of its diameter deep: refused by the run's start, from the
+  // DEM's own step, with exit 2 and nothing stepped.
+  const std::string dir = fresh_dir("guard_soft");
+  const Finished f = run_command(run_script() + " " + tiny_bed() + " --out " + dir + " --set dem.stiffness=20 --set gas.inflow_velocity=1", 120);
+  EXPECT_EQ(f.status, 2) << f.output;
+  EXPECT_NE(f.output.find("dem.stiffness: peak overlap / diameter is"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("passes at dem.stiffness >= "), std::string::npos) << f.output;
+  const std::string summary = read_file(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"bad_input\""), std::string::npos) << summary;
+  EXPECT_EQ(json_number(summary, "coupling_steps"), 0.0) << summary;
+}
+
+// The tiny bed at 0.5 m/s (below its lift-off of about 1.4 m/s) for 0.4 s, the mean
+// gradient of the second half: refused at a fixed 25 ms interval (gas CFL 1.27), it runs
+// under auto with that as its longest interval, and its gradient is that of a fixed 0.5 ms
+// within 1% (the bound; a fixed bed's gradient is the steady Ergun-like drag, set
+// by the porosity, not by the step).
+TEST(AutoInterval, ABedRefusedAtAFixedIntervalRunsUnderAutoWithTheGradientOfAShortOne) {
+  const std::string sets = " --set run.duration=0.4 --set output.frame_interval=0.1";
+  const Finished refused = run_command(coupler_exe() + " " + tiny_bed() + " --check" + sets + " --set coupling.interval=0.025", 30);
+  ASSERT_EQ(refused.status, 2) << refused.output;
+
+  const std::string fine = fresh_dir("auto_ref"), automatic = fresh_dir("auto_run");
+  const Finished a = run_command(run_script() + " " + tiny_bed() + " --out " + fine + sets + " --set coupling.interval=5e-4", 300);
+  ASSERT_EQ(a.status, 0) << a.output;
+  const Finished b = run_command(run_script() + " " + tiny_bed() + " --out " + automatic + sets +
+                                     " --set coupling.interval=auto --set coupling.max_interval=0.025", 300);
+  ASSERT_EQ(b.status, 0) << b.output;
+  const std::string sa = read_file(fine + "/summary.json"), sb = read_file(automatic + "/summary.json");
+  const double ga = json_number(sa, "dpdy_mean"), gb = json_number(sb, "dpdy_mean");
+  ASSERT_GT(ga, 0.0) << sa;
+  EXPECT_NEAR(gb / ga, 1.0, 0.01) << "fixed 0.5 ms: " << ga << " Pa/m, auto: " << gb << " Pa/m";
+  const double start = json_number(sb, "start", "automatic_interval");
+  EXPECT_LT(start, 0.025) << sb;
+  EXPECT_GE(start, 0.025 / 16) << sb;
+}
+
+TEST(AutoInterval, IsBitIdenticalOnOneAndTwoThreads) {
+  // At 3 m/s the interval halves within the run (IntervalControl), the case that could part.
+  const std::string sets = " --set run.duration=0.15 --set coupling.interval=auto --set gas.inflow_velocity=3.0";
+  const std::string one = fresh_dir("auto_t1"), two = fresh_dir("auto_t2");
+  ASSERT_EQ(run_command(run_script() + " " + tiny_bed() + sets + " --out " + one + " --threads 1", 300).status, 0);
+  ASSERT_EQ(run_command(run_script() + " " + tiny_bed() + sets + " --out " + two + " --threads 2", 300).status, 0);
+  const std::string s = read_file(one + "/summary.json");
+  EXPECT_GT(json_number(s, "halvings", "automatic_interval"), 0.0) << s;
+  const Finished same = run_command(script("compare_runs") + " --other-threads " + one + " " + two, 120);
+  EXPECT_EQ(same.status, 0) << same.output;
+}
+
+}  // namespace
+}  // namespace cgc::test
