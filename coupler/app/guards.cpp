@@ -54,6 +54,50 @@ std::string scaled(const std::string& key, double now, double value, double targ
   return key + (power > 0 ? " <= " : " >= ") + num(power > 0 ? round_down(at) : round_up(at)) + unit;
 }
 
+/// The terminal velocity [m/s] of particle `p` falling through still gas at `g` [m/s^2]:
+/// the slip w at which beta_f(d_f, eps = 1, w) w = m_f g (1 - rho_g / rho_s), by bisection
+/// (a coarse grain falls like its fine one, coarse_grain.hpp); infinity in vacuum.
+double terminal_velocity(const ParticleSpec& p, const coupling::DragLaw& law, const coupling::GasProps& gas,
+                         double g) {
+  const double m_f = sphere_mass(p.density, 0.5 * p.fine_diameter);
+  const double weight = m_f * g * (1.0 - gas.density / p.density);
+  if (!(weight > 0.0)) return 0.0;
+  auto drag = [&](double w) { return law.beta_p({p.fine_diameter, 1.0, w}, gas) * w; };
+  double lo = 0.0, hi = 1.0;
+  while (drag(hi) < weight && hi < 1e6) hi *= 2.0;
+  for (int i = 0; i < 60; ++i) (drag(0.5 * (lo + hi)) < weight ? lo : hi) = 0.5 * (lo + hi);
+  return hi;
+}
+
+/// The fastest impact to expect: the fastest start speed, the peak inflow (the gas carries
+/// grains up to about its superficial speed), and a fall through the whole box along
+/// gravity, limited by the terminal velocity in the gas (a grain may be thrown up to the
+/// lid and fall back). Returns the speed and says how it was found in `why`.
+double impact_speed(const Scene& s, const GuardInputs& in, std::string& why) {
+  const double g = norm(s.dem.gravity);
+  double height = 0.0;  // the box's extent along gravity
+  for (int k = 0; k < 3; ++k) height += std::abs(s.dem.gravity[k]) / (g > 0.0 ? g : 1.0) * (s.box_hi[k] - s.box_lo[k]);
+  double fall = std::sqrt(2.0 * g * height);
+  if (s.needs_fluid() && g > 0.0) {
+    const coupling::DragLaw law = coupling::drag_laws().make(s.coupling.drag_law, "coupling.drag_law");
+    const coupling::GasProps gas{s.gas.density, s.gas.viscosity};
+    double terminal = 0.0;
+    const ParticleSpec* last = nullptr;
+    for (const ParticleSpec& p : s.particles) {  // beds hold few kinds of grain: skip repeats
+      if (last && p.fine_diameter == last->fine_diameter && p.density == last->density) continue;
+      terminal = std::max(terminal, terminal_velocity(p, law, gas, g));
+      last = &p;
+    }
+    fall = std::min(fall, terminal);
+  }
+  const double v0 = s.needs_fluid() ? peak_inflow(s) : 0.0;
+  const double speed = std::max({in.max_speed, fall, v0});
+  why = num(speed) + " m/s (the fastest of the start speeds " + num(in.max_speed) + ", a fall through the box's " +
+        num(height) + " m" + (s.needs_fluid() ? " at most at the terminal velocity" : "") + ", " + num(fall) +
+        ", and the peak inflow " + num(v0) + ")";
+  return speed;
+}
+
 }  // namespace
 
 std::string Criterion::line() const {
@@ -104,8 +148,8 @@ GuardInputs run_inputs(const Scene& s, const DemStep& step, const DemState& p, d
 
 std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
   std::vector<Criterion> out;
-  const double g = norm(s.dem.gravity);
-  const double fall = std::max(0.0, s.box_hi.y - s.box_lo.y - in.bed_height);
+  std::string impact_why;
+  const double impact = impact_speed(s, in, impact_why);
   const bool gas = s.needs_fluid();
   const double v0 = gas ? peak_inflow(s) : 0.0;
   const double eps_bed = std::clamp(1.0 - in.packing, 0.05, 1.0);
@@ -121,10 +165,9 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
                                    : "dem.time_step_fraction <= 0.1";
     out.push_back(c);
 
-    // The deepest impact: the largest grain (overlap / d grows as sqrt(d)) onto a wall
-    // (m_eff = m), at the fastest of its start speed, a fall through the empty box and the
-    // inflow (the gas carries grains up to about its superficial speed).
-    const double speed = std::max({in.max_speed, std::sqrt(2.0 * g * fall), v0});
+    // The deepest impact: a grain onto a wall (m_eff = m) at the impact speed; overlap / d
+    // grows as sqrt(m) / d, so the worst grain is found over all.
+    const double speed = impact;
     double worst = 0.0;
     for (const ParticleSpec& p : s.particles) {
       const double m = sphere_mass(p.density, 0.5 * p.diameter);
@@ -132,8 +175,7 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
     }
     Criterion o{"peak overlap / diameter", worst, RunWatch::kOverlapWarn, RunWatch::kOverlapLimit, "dem.stiffness",
                 "", "", false};
-    o.basis = "a head-on wall impact of the largest grain at " + num(speed) +
-              " m/s (the fastest of its start speed, a fall of " + num(fall) + " m through the empty box and the peak inflow)";
+    o.basis = "a head-on wall impact at " + impact_why;
     o.pass = scaled("dem.stiffness", s.dem.k_n, worst, o.warn, -0.5, " N/m");
     out.push_back(o);
   }
@@ -174,7 +216,7 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
     b.pass = "coupling.interval <= " + num(round_down(b.warn / bed_rate)) + " s";
     out.push_back(b);
 
-    const double speed = std::max({in.max_speed, std::sqrt(2.0 * g * fall), v0});
+    const double speed = impact;
     Criterion t{"particle travel per interval / cell", dt_couple * speed / h_min, 0.5, 0.0, "coupling.interval", "", "", true};
     t.basis = "interval x " + num(speed) + " m/s (the impact speed above) / the smallest cell " + num(h_min) +
               " m: the porosity and drag lag the grains by this fraction of a cell";
