@@ -8,6 +8,31 @@ add_library(dem_core STATIC
 target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_core PUBLIC cgc_core OpenMP::OpenMP_CXX PRIVATE cgc_warnings)
 
+# The one mapping of the wire's DemSetup and Forces to dem_core's structs, shared by every
+# DEM program of cgcosim (dem_service and dem_lammps).
+add_library(dem_wire STATIC wire_setup.cpp)
+target_include_directories(dem_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_wire PUBLIC dem_core cgc_plumbing PRIVATE cgc_warnings)
+
 # The service: a thin adapter from the protocol to dem_core.
 add_executable(dem_service main.cpp service.cpp)
-target_link_libraries(dem_service PRIVATE dem_core cgc_plumbing cgc_warnings)
+target_link_libraries(dem_service PRIVATE dem_wire dem_core cgc_plumbing cgc_warnings)
+
+# The LAMMPS engine (scene dem.engine: lammps): a second DEM program behind the same
+# protocol, built only where Debian's liblammps-dev (LAMMPS with its GRANULAR package,
+# over MPI) is installed; everything else builds without it.
+option(CGC_LAMMPS "Build the LAMMPS DEM engine (dem_lammps) when liblammps-dev is found" ON)
+set(CGC_HAVE_LAMMPS OFF CACHE INTERNAL "the LAMMPS engine is built")
+if(CGC_LAMMPS AND NOT CGC_FUZZ)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    find_package(LAMMPS QUIET CONFIG)
+  endif()
+  if(MPI_CXX_FOUND AND LAMMPS_FOUND)
+    message(STATUS "LAMMPS ${LAMMPS_VERSION} found: building the LAMMPS DEM engine (dem_lammps)")
+    set(CGC_HAVE_LAMMPS ON CACHE INTERNAL "the LAMMPS engine is built")
+    add_subdirectory(lammps)
+  else()
+    message(STATUS "liblammps-dev (or MPI) not found: the LAMMPS DEM engine (dem_lammps) is not built")
+  endif()
+endif()

@@ -11,6 +11,7 @@
 #include "dem/bed.hpp"
 #include "dem/contact.hpp"
 #include "plumbing/arrays.hpp"
+#include "wire_setup.hpp"
 
 namespace cgc::dem_service {
 
@@ -22,54 +23,22 @@ std::string DemService::program() const { return "dem_service 0.1.0"; }
 std::vector<std::string> DemService::capabilities() const {
   std::vector<std::string> out;
   for (const std::string& name : dem::contact_laws().names()) out.push_back("contact:" + name);
+  // What a scene may ask of this engine beyond its laws (docs/PROTOCOL.md, Hello).
+  for (const char* c : {"engine:native", "sleep", "linearised_drag"}) out.push_back(c);
   return out;
 }
 
 void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
   if (!s.has_dem()) throw RunError("Setup for dem_service carries no DemSetup");
-  const wire::DemSetup& d = s.dem();
-  if (d.threads() > 0) omp_set_num_threads(d.threads());
-  if (!d.options().empty())
-    throw InputError("dem.options." + d.options().begin()->first, "dem_service takes no such option");
-
-  dem::Params p;
-  p.gravity = plumbing::from_wire(d.gravity());
-  p.contact_law = d.contact_law();
-  const wire::ContactParams& c = d.contact();
-  p.contact.k_n = c.k_n();
-  p.contact.restitution = c.restitution();
-  p.contact.friction = c.friction();
-  p.contact.k_t_ratio = c.k_t_ratio();
-  p.contact.damping_t_ratio = c.damping_t_ratio();
-  p.walls.lo = plumbing::from_wire(d.box_lo());
-  p.walls.hi = plumbing::from_wire(d.box_hi());
-  if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
-  for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
-  p.skin = d.skin();
-  p.rotation = !d.frozen_rotation();
-  p.threads = d.threads();
-  if (d.has_sleep() && d.sleep().enabled()) {
-    const wire::SleepSetup& z = d.sleep();
-    p.sleep = {true, z.speed(), z.force(), z.time(), z.wake_force()};
-  }
-
-  const std::size_t n = static_cast<std::size_t>(d.radius_size());
-  const auto x = plumbing::get_vec3(d.position(), n, "DemSetup.position");
-  const auto v = plumbing::get_vec3(d.velocity(), n, "DemSetup.velocity");
-  const auto w = plumbing::get_vec3(d.angular_velocity(), n, "DemSetup.angular_velocity");
-  constexpr double kLargest = std::numeric_limits<double>::max();
-  std::vector<double> r, rho;
-  plumbing::read_scalars(d.radius(), n, "DemSetup.radius", r, {0.0, kLargest, true});
-  plumbing::read_scalars(d.density(), n, "DemSetup.density", rho, {0.0, kLargest, true});
-  for (int k = 0; k < 3; ++k)
-    if (!(p.walls.hi[k] > p.walls.lo[k]) || !std::isfinite(p.walls.lo[k]) || !std::isfinite(p.walls.hi[k]))
-      throw RunError("DemSetup.box_hi must exceed box_lo in every component, both finite");
-  std::vector<dem::Particle> particles(n);
-  for (std::size_t i = 0; i < n; ++i) particles[i] = {x[i], v[i], w[i], r[i], rho[i]};
+  SetupRequest request = read_setup(s.dem());
+  dem::Params& p = request.params;
+  std::vector<dem::Particle>& particles = request.particles;
+  const std::size_t n = particles.size();
+  if (p.threads > 0) omp_set_num_threads(p.threads);
 
   // This DEM's own step for its law and these particles, fitted to the coupling interval.
   const dem::StepChoice step =
-      dem::choose_time_step(p, particles, d.coupling_interval(), d.time_step(), d.time_step_fraction());
+      dem::choose_time_step(p, particles, request.coupling_interval, request.time_step, request.time_step_fraction);
   p.dt = step.dt;
   solver_ = std::make_unique<dem::Solver>(p, std::move(particles));
   log::info(n, " particles, law ", p.contact_law, ", dt = ", p.dt, " s (", step.steps_per_interval,
@@ -85,43 +54,9 @@ void DemService::setup(const wire::Setup& s, plumbing::Reply& answer) {
 
 void DemService::accept(const Envelope& data) {
   if (!data.has_forces()) throw RunError("dem_service takes Forces, got " + plumbing::body_name(data));
-  const cgcosim::wire::Forces& f = data.forces();
-  const std::size_t n = solver_->size();
-  const bool drag = f.beta_size() > 0;
-  if (f.partial()) {  // only the particles listed changed
-    if (force_.size() != n) throw RunError("a partial Forces before any full one");
-    if (drag != !beta_.empty()) throw RunError("a partial Forces must carry beta as the last full one did");
-    const auto& ids = f.changed();
-    const std::size_t m = static_cast<std::size_t>(ids.size());
-    for (std::size_t k = 0; k < m; ++k)
-      if (ids[static_cast<int>(k)] >= n || (k > 0 && ids[static_cast<int>(k)] <= ids[static_cast<int>(k - 1)]))
-        throw RunError("Forces.changed must hold ascending particle ids below " + std::to_string(n));
-    const std::vector<Vec3> force = plumbing::get_vec3(f.force(), m, "Forces.force");
-    std::vector<double> beta;
-    std::vector<Vec3> u;
-    if (drag) {
-      beta = plumbing::get_scalars(f.beta(), m, "Forces.beta");
-      u = plumbing::get_vec3(f.gas_velocity(), m, "Forces.gas_velocity");
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::uint32_t i = ids[static_cast<int>(k)];
-      force_[i] = force[k];
-      if (drag) {
-        beta_[i] = beta[k];
-        gas_velocity_[i] = u[k];
-      }
-    }
-  } else {
-    force_ = plumbing::get_vec3(f.force(), n, "Forces.force");
-    beta_.clear();
-    gas_velocity_.clear();
-    if (drag) {
-      beta_ = plumbing::get_scalars(f.beta(), n, "Forces.beta");
-      gas_velocity_ = plumbing::get_vec3(f.gas_velocity(), n, "Forces.gas_velocity");
-    }
-  }
-  solver_->set_external_forces(force_);
-  solver_->set_linearised_drag(beta_, gas_velocity_);
+  held_.take(data.forces(), solver_->size());
+  solver_->set_external_forces(held_.force);
+  solver_->set_linearised_drag(held_.beta, held_.gas_velocity);
 }
 
 void DemService::advance(Tick from, const wire::Advance& request, plumbing::Reply& answer) {
@@ -133,9 +68,9 @@ std::string DemService::checkpoint() const {
   ByteWriter o;
   o.put(solver_->save());
   o.put(sent_revision_);
-  for (const auto* a : {&position_, &velocity_, &force_, &gas_velocity_}) o.put(*a);
+  for (const auto* a : {&position_, &velocity_, &held_.force, &held_.gas_velocity}) o.put(*a);
   o.put(radius_);
-  o.put(beta_);
+  o.put(held_.beta);
   return o.take();
 }
 
@@ -147,13 +82,13 @@ void DemService::restore(std::string_view image, plumbing::Reply& answer) {
   in.get(sent_revision_);
   const std::size_t n = solver_->size();
   for (auto* a : {&position_, &velocity_}) in.get(*a, n, "particles");
-  in.get(force_);
-  in.get(gas_velocity_);
+  in.get(held_.force);
+  in.get(held_.gas_velocity);
   in.get(radius_, n, "radii");
-  in.get(beta_);
+  in.get(held_.beta);
   in.finish();
-  if (!(force_.empty() || force_.size() == n) || !(beta_.empty() || beta_.size() == n) ||
-      gas_velocity_.size() != beta_.size())
+  if (!(held_.force.empty() || held_.force.size() == n) || !(held_.beta.empty() || held_.beta.size() == n) ||
+      held_.gas_velocity.size() != held_.beta.size())
     throw RunError("the dem_service checkpoint holds forces of another size");
   fill_state(answer, false, false, false);
 }

@@ -5,6 +5,7 @@
 
 #include "dem/solver.hpp"
 #include "plumbing/service_loop.hpp"
+#include "wire_setup.hpp"
 
 namespace cgc::dem_service {
 
@@ -12,7 +13,8 @@ class DemService final : public plumbing::ServiceHandler {
  public:
   cgcosim::wire::Role role() const override { return cgcosim::wire::ROLE_DEM; }
   std::string program() const override;
-  /// The contact laws of dem_core, as "contact:NAME".
+  /// The contact laws of dem_core, as "contact:NAME", and "engine:native", "sleep",
+  /// "linearised_drag".
   std::vector<std::string> capabilities() const override;
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
@@ -40,8 +42,7 @@ class DemService final : public plumbing::ServiceHandler {
   void fill_bulk(cgcosim::wire::State& state) const;
   std::vector<double> radius_;
   /// The last forces by particle id (a partial Forces updates some of them).
-  std::vector<Vec3> force_, gas_velocity_;
-  std::vector<double> beta_;
+  HeldForces held_;
 };
 
 }  // namespace cgc::dem_service

@@ -53,9 +53,11 @@ SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
 BedSummary measure_bed(const Solver& solver) { return measure_bed(solver, solver.diagnostics()); }
 
 BedSummary measure_bed(const Solver& solver, const Diagnostics& d) {
+  return measure_bed(solver.radii(), solver.params().walls, d);
+}
+
+BedSummary measure_bed(const std::vector<double>& r, const Walls& box, const Diagnostics& d) {
   BedSummary s;
-  const Walls& box = solver.params().walls;
-  const std::vector<double> r = solver.radii();
   s.particles = r.size();
   for (double ri : r) s.particle_volume += sphere_volume(ri);
   s.floor = box.lo.y;

@@ -57,6 +57,9 @@ struct BedSummary {
 BedSummary measure_bed(const Solver& solver);
 /// The same from diagnostics already taken of `solver` (saves computing them twice).
 BedSummary measure_bed(const Solver& solver, const Diagnostics& diagnostics);
+/// The same for particles of radii `r` [m] in the box `box`, from their `diagnostics`
+/// (another engine's particles: dem_service/lammps).
+BedSummary measure_bed(const std::vector<double>& r, const Walls& box, const Diagnostics& diagnostics);
 
 /// The free-surface height [m, absolute y] of particles (centres `x`, radii `r`) in the
 /// x-z extent of `box` (see the file comment); `column` [m] is the column width. 0 when
