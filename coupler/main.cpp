@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
         if (o.resume) (void)cgc::coupler::read_checkpoint(o.out, scene);
       }
       std::cout << "services: dem" << (scene.needs_fluid() ? " fluid" : "") << "\n"
+                << "dem_engine: " << scene.dem.engine << "\n"
                 << "particles: " << scene.particles.size() << "\n"
                 << "name: " << scene.name << "\n"
                 << "scene_hash: " << scene.hash << "\n";

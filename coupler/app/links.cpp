@@ -404,6 +404,18 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
         key, "'" + want + "' is not offered by " + m.describe(p) + " (it offers: " + list + ")");
   };
   require(m.dem, "contact:", scene.dem.contact_law, "dem.contact_law");
+  // A DEM program that names its engine (engine:NAME) must be the scene's; and what a scene
+  // asks beyond the contact law must be offered (dem_lammps offers neither).
+  if (!offered(m.dem.hello, "engine:").empty()) require(m.dem, "engine:", scene.dem.engine, "dem.engine");
+  auto needs = [&](bool asked, const char* capability, const char* key) {
+    if (!asked) return;
+    const auto& c = m.dem.hello.capabilities();
+    if (std::find(c.begin(), c.end(), capability) == c.end())
+      throw InputError(key, "needs a DEM that offers '" + std::string(capability) + "', and " + m.describe(m.dem) +
+                                " does not (dem.engine: native does)");
+  };
+  needs(scene.run.skip.sleep, "sleep", "run.skip.sleep");
+  needs(scene.coupling.linearised_drag, "linearised_drag", "coupling.linearised_drag");
   if (m.fluid.needed) require(m.fluid, "model:", scene.fluid.model, "fluid.model");
 }
 

@@ -236,6 +236,9 @@ Scene read(SceneReader& r) {
   s.fluid.threads = static_cast<int>(r.integer({"fluid.threads", 0, 0, 1024, "OpenMP threads of the fluid service (0: its default)"}));
 
   s.dem.gravity = r.vec3({"dem.gravity", Vec3{0.0, -9.81, 0.0}, -1e3, 1e3, "m/s^2", "gravitational acceleration"});
+  s.dem.engine = r.text({"dem.engine", "native", {"native", "lammps"},
+                         "the DEM program: native (dem_service) or lammps (dem_lammps: LAMMPS over MPI, "
+                         "scripts/run --dem-ranks N; docs/ENGINES.md)"});
   s.dem.contact_law = r.text({"dem.contact_law", "linear_spring_dashpot", {},
                               "contact law, one the DEM service offers (checked at the handshake)"});
   s.dem.k_n = r.number({"dem.stiffness", 1e4, 0.0, 1e12, true, "N/m", "normal spring stiffness k_n"});

@@ -68,6 +68,8 @@ struct Scene {
   struct Dem {
     Vec3 gravity{0.0, -9.81, 0.0};
     std::string contact_law = "linear_spring_dashpot";  ///< a law the DEM service offers
+    /// The DEM program (dem.engine): "native" (dem_service) or "lammps" (dem_lammps over MPI).
+    std::string engine = "native";
     double k_n = 1e4, restitution = 0.5, friction = 0.1, k_t_ratio = 2.0 / 7.0;
     double damping_t_ratio = 2.0 / 7.0;  ///< C_t / C_n
     double skin = 0.0;               ///< neighbour-list skin [m]; 0: the DEM decides

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -42,9 +43,12 @@ void broadcast_bytes(std::string& bytes, MPI_Comm comm) {
 Engine::Engine(MPI_Comm comm) : comm_(comm) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &ranks_);
-  // No screen or log output: a coupled run makes thousands of `run` commands.
-  const char* args[] = {"dem_lammps", "-screen", "none", "-log", "none", "-nocite"};
-  lmp_ = lammps_open(6, const_cast<char**>(args), comm_, nullptr);
+  // No screen or log output: a coupled run makes thousands of `run` commands. For a look
+  // at what LAMMPS says (its errors among it), CGCOSIM_LAMMPS_SCREEN=1 keeps its screen
+  // output (rank 0's, on stdout: the DEM's log under scripts/run).
+  const bool screen = std::getenv("CGCOSIM_LAMMPS_SCREEN") != nullptr;
+  const char* args[] = {"dem_lammps", "-log", "none", "-nocite", "-screen", "none"};
+  lmp_ = lammps_open(screen ? 4 : 6, const_cast<char**>(args), comm_, nullptr);
   if (lmp_ == nullptr) throw RunError("LAMMPS did not start (lammps_open)");
   version_ = ::lammps_version(lmp_);
   if (!lammps_config_has_package("GRANULAR"))
@@ -320,10 +324,10 @@ void Engine::do_setup(const std::string& payload) {
   model << "fix cgc_external all external pf/callback 1 1\n"
         << "fix cgc_integrate all " << (p.rotation ? "nve/sphere" : "nve") << "\n"
         << "timestep " << num(p.dt) << "\nthermo_style custom step\nthermo 0\n";
-  if (ranks_ > 1)  // the bed fills the lower part of a tall box: share the particles out
-    model << "balance 1.0 shift xyz 20 1.0\nfix cgc_balance all balance 1000 1.1 shift xyz 10 1.05\n";
   lammps_commands_string(lmp_, model.str().c_str());
   lammps_set_fix_external_callback(lmp_, "cgc_external", &Engine::external_force, this);
+  if (ranks_ > 1)  // the bed fills the lower part of a tall box: share the particles out
+    lammps_commands_string(lmp_, "balance 1.0 shift xyz 20 1.0\nfix cgc_balance all balance 1000 1.1 shift xyz 10 1.05\n");
   built_ = true;
   if (leader())
     log::info("LAMMPS ", version_, " on ", ranks_, " MPI rank(s): gran/hooke/history k_n ", c.k_n, " k_t ", k_t,
