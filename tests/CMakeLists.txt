@@ -26,6 +26,10 @@ foreach(dir core plumbing dem fluid coupling coupler process)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# The LAMMPS engine's tests, where it is built (dem_service/CMakeLists.txt).
+if(CGC_HAVE_LAMMPS AND NOT "lammps" IN_LIST CGC_SKIP_TEST_DIRS)
+  add_subdirectory(lammps)
+endif()
 
 add_test(NAME dependency_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rules.sh ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,118 @@
+// dem_lammps (dem.engine: lammps) through scripts/run, the real processes and sockets,
+// against the native DEM on the paper's 6 mm bed (PAPER.md §4): the settled bed's packing
+// and contacts, and the fixed bed's pressure gradient, on 1 and on 2 MPI ranks.
+//
+// LAMMPS is not bit-identical to dem_core, nor to itself across rank counts (its sums run
+// in another order on each decomposition), so a settled bed is another realisation of the
+// same random packing, and the tolerances are those of the physics, stated with each check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "process.hpp"
+
+namespace cgc::test {
+namespace {
+
+constexpr double kRhoG = 1.2, kEta = 1.8e-5, kD = 0.006;
+
+/// Ergun (1952), as tests/process/bed_test.cpp: dp/dy at superficial velocity v0, porosity eps.
+double ergun(double v0, double eps) {
+  return (kRhoG * v0 * v0 / kD) * ((1.0 - eps) / (eps * eps * eps)) *
+         (150.0 * kEta * (1.0 - eps) / (kRhoG * v0 * kD) + 1.75);
+}
+
+std::string lammps(int ranks) { return " --set dem.engine=lammps --dem-ranks " + std::to_string(ranks); }
+
+/// scripts/run SCENE --out DIR ARGS; the run's summary.json.
+std::string run(const std::string& scene, const std::string& out, const std::string& args, int limit = 600) {
+  const Finished f = run_command(run_script() + " " + scene_path(scene) + " --out " + out + args, limit);
+  EXPECT_EQ(f.status, 0) << f.output;
+  return read_file(out + "/summary.json");
+}
+
+// One test, so that the native bed is settled once and every gradient starts from it.
+TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes) {
+  const std::string dir = fresh_dir("lammps_bed6");
+  const std::string native = run("settle_6mm.yaml", dir + "/settle_native", "");
+  const double phi_native = json_number(native, "bulk_packing_fraction");
+  const double z_native = json_number(native, "mean_contacts");
+  ASSERT_NE(native.find("\"settled\": true"), std::string::npos) << native;
+  for (int ranks : {1, 2}) {
+    SCOPED_TRACE("settling on " + std::to_string(ranks) + " rank(s)");
+    const std::string s = run("settle_6mm.yaml", dir + "/settle_lammps" + std::to_string(ranks), lammps(ranks));
+    EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
+    const double phi = json_number(s, "bulk_packing_fraction"), z = json_number(s, "mean_contacts");
+    RecordProperty("packing_lammps_" + std::to_string(ranks), std::to_string(phi));
+    RecordProperty("contacts_lammps_" + std::to_string(ranks), std::to_string(z));
+    std::printf("settled 6 mm bed: native packing %.4f, contacts %.3f; lammps on %d rank(s) %.4f, %.3f\n",
+                phi_native, z_native, ranks, phi, z);
+    // PAPER.md Table 2: 0.587, with the bound the native bed is held to (bed_test.cpp).
+    EXPECT_NEAR(phi, 0.587, 0.02) << s;
+    // Against the native bed: the bulk packing of the same fill, settled by another code,
+    // within 1% (the bed height is read off a rough surface of 6 mm grains in a 0.2 m bed,
+    // and a realisation moves it by a fraction of a grain: 1 mm is 0.5%); contacts per
+    // grain within 3% (a random packing's coordination moves by a few per cent with how
+    // much energy the grains keep while they settle, and LAMMPS' restitution is 3.6% higher
+    // at this step: test_engine.cpp).
+    EXPECT_NEAR(phi / phi_native, 1.0, 0.01) << s;
+    EXPECT_NEAR(z / z_native, 1.0, 0.03) << s;
+    // A settled bed: no grain pressed deeper than the native bed's deepest by 20%.
+    EXPECT_LT(json_number(s, "max_overlap_ratio"), 1.2 * json_number(native, "max_overlap_ratio")) << s;
+  }
+
+  // The fixed bed under gas (bed_test.cpp's "below lift-off", 0.6 m/s, 0.45 of lift-off),
+  // every engine from the native settled bed: the same porosity, the same gradient.
+  const std::string bed = " --set particles.file=" + dir + "/settle_native/bed.h5 --set gas.inflow_velocity=0.6"
+                          " --set run.duration=0.05";
+  const std::string ref = run("bed_6mm.yaml", dir + "/low_native", bed);
+  const double g_native = json_number(ref, "dpdy_mean"), eps = json_number(ref, "bed_porosity");
+  for (int ranks : {1, 2}) {
+    SCOPED_TRACE("the fixed bed on " + std::to_string(ranks) + " rank(s)");
+    const std::string s = run("bed_6mm.yaml", dir + "/low_lammps" + std::to_string(ranks), bed + lammps(ranks));
+    const double g = json_number(s, "dpdy_mean");
+    RecordProperty("dpdy_lammps_" + std::to_string(ranks), std::to_string(g));
+    std::printf("fixed bed at 0.6 m/s: dp/dy native %.2f, lammps on %d rank(s) %.2f Pa/m, Ergun %.2f Pa/m\n", g_native,
+                ranks, g, ergun(0.6, eps));
+    // The gas sees the porosity, which the grains hardly change in a fixed bed over 0.05 s
+    // (they creep at under 1 mm/s: 50 um, 1% of a diameter): the same gradient within 1%.
+    EXPECT_NEAR(g / g_native, 1.0, 0.01) << s;
+    EXPECT_NEAR(json_number(s, "bed_porosity"), eps, 1e-3) << s;
+    // and Ergun at the bed's porosity within 10%, the bound of bed_test.cpp.
+    EXPECT_NEAR(g / ergun(0.6, eps), 1.0, 0.10) << s;
+    EXPECT_LT(json_number(s, "rms_speed_mean"), 5e-3) << s;
+  }
+}
+
+// Scenes the engine cannot run are refused at the handshake, naming the key (exit 2), and
+// a DEM that breaks stops the run naming it (exit 1).
+TEST(LammpsEngine, RefusesWhatItCannotRunAndAFailureStopsTheRun) {
+  const std::string dir = fresh_dir("lammps_refusals");
+  const std::string tiny = std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml";
+  auto refused = [&](const std::string& name, const std::string& args, const std::string& key) {
+    const Finished f = run_command(run_script() + " " + tiny + " --out " + dir + "/" + name + lammps(2) + args, 120);
+    EXPECT_EQ(f.status, 2) << f.output;
+    EXPECT_NE(f.output.find(key), std::string::npos) << f.output;
+  };
+  refused("sleep", " --set run.skip.sleep=true", "run.skip.sleep: needs a DEM that offers 'sleep'");
+  refused("drag", " --set coupling.linearised_drag=true", "coupling.linearised_drag");
+  refused("checkpoint", " --set run.checkpoint_interval=0.01", "run.checkpoint_interval");
+  refused("sizes", " --set particles.fill.diameter=0.005 --set 'particles.list=[{diameter: 0.006, position: [0.015, 0.08, 0.015]}]'",
+          "particles: the lammps engine needs particles of one radius and density");
+  const Finished typo = run_command(run_script() + " " + tiny + " --out " + dir + "/typo --set dem.engine=lamps", 60);
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.output.find("dem.engine: 'lamps' is not one of native, lammps"), std::string::npos) << typo.output;
+
+  // Rank 0 answers its first Advance with bytes that are no envelope (CGCOSIM_TEST_FAULT,
+  // service_loop.cpp): the coupler stops the run naming the DEM, exit 1, and mpirun ends.
+  const std::string trigger = dir + "/now";
+  write_file(trigger, "");
+  const Finished f = run_command("env CGCOSIM_TEST_FAULT=dem:garbage:" + trigger + " " + run_script() + " " + tiny +
+                                     " --out " + dir + "/garbage" + lammps(2), 120);
+  EXPECT_EQ(f.status, 1) << f.output;
+  EXPECT_NE(f.output.find("dem_service (dem_lammps"), std::string::npos) << f.output;
+  EXPECT_NE(read_file(dir + "/garbage/summary.json").find("\"status\": \"failed\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cgc::test
