@@ -154,7 +154,7 @@ void check_impact(bool pair) {
   }
   testing::Test::RecordProperty(what + "restitution_worst_error_tc20", std::to_string(worst));
 
-  const Impact a = impact(lmp, pair, dt, 0.0), b = impact(lmp, pair, 0.5 * dt, 0.0);
+  const Impact a = impact(lmp, pair, dt, 0.5), b = impact(lmp, pair, 0.5 * dt, 0.5);
   const double t_extrapolated = 2.0 * b.contact_time - a.contact_time;
   testing::Test::RecordProperty(what + "contact_time_lammps", std::to_string(a.contact_time));
   testing::Test::RecordProperty(what + "contact_time_extrapolated", std::to_string(t_extrapolated));
