@@ -31,31 +31,42 @@ std::string run(const std::string& scene, const std::string& out, const std::str
   return read_file(out + "/summary.json");
 }
 
-// One test, so that the native bed is settled once and every gradient starts from it.
+// The 6 mm bed in a quarter of its cross-section (0.05 x 0.05 m instead of 0.1 x 0.1 m, a
+// quarter of its 10,374 grains, the same fill, height and lattice), so that the three
+// settles take CI a minute, not five: the packing, the contacts and the gradient compared
+// are those of the same bed settled by each engine. One test, so that the native bed is
+// settled once and every gradient starts from it.
+const std::string kQuarter = " --set 'box.hi=[0.05, 0.3, 0.05]' --set particles.fill.count=2259";
+
 TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes) {
   const std::string dir = fresh_dir("lammps_bed6");
-  const std::string native = run("settle_6mm.yaml", dir + "/settle_native", "");
+  const std::string native = run("settle_6mm.yaml", dir + "/settle_native", kQuarter);
   const double phi_native = json_number(native, "bulk_packing_fraction");
   const double z_native = json_number(native, "mean_contacts");
   ASSERT_NE(native.find("\"settled\": true"), std::string::npos) << native;
+  // The quarter bed packs as the paper's (PAPER.md Table 2: 0.587, the bound of bed_test.cpp)
+  // less the looser layer at its side walls: a layer of about d/2 at 0.05 m walls takes
+  // about 2 x (0.003 / 0.05) = 12% of the cross-section at some 20% lower packing: 0.55 to 0.59.
+  EXPECT_GT(phi_native, 0.54) << native;
+  EXPECT_LT(phi_native, 0.60) << native;
   for (int ranks : {1, 2}) {
     SCOPED_TRACE("settling on " + std::to_string(ranks) + " rank(s)");
-    const std::string s = run("settle_6mm.yaml", dir + "/settle_lammps" + std::to_string(ranks), lammps(ranks));
+    const std::string s = run("settle_6mm.yaml", dir + "/settle_lammps" + std::to_string(ranks), kQuarter + lammps(ranks));
     EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
     const double phi = json_number(s, "bulk_packing_fraction"), z = json_number(s, "mean_contacts");
+    RecordProperty("packing_native", std::to_string(phi_native));
+    RecordProperty("contacts_native", std::to_string(z_native));
     RecordProperty("packing_lammps_" + std::to_string(ranks), std::to_string(phi));
     RecordProperty("contacts_lammps_" + std::to_string(ranks), std::to_string(z));
-    std::printf("settled 6 mm bed: native packing %.4f, contacts %.3f; lammps on %d rank(s) %.4f, %.3f\n",
+    std::printf("settled quarter 6 mm bed: native packing %.4f, contacts %.3f; lammps on %d rank(s) %.4f, %.3f\n",
                 phi_native, z_native, ranks, phi, z);
-    // PAPER.md Table 2: 0.587, with the bound the native bed is held to (bed_test.cpp).
-    EXPECT_NEAR(phi, 0.587, 0.02) << s;
     // Against the native bed: the bulk packing of the same fill, settled by another code,
-    // within 1% (the bed height is read off a rough surface of 6 mm grains in a 0.2 m bed,
-    // and a realisation moves it by a fraction of a grain: 1 mm is 0.5%); contacts per
-    // grain within 3% (a random packing's coordination moves by a few per cent with how
-    // much energy the grains keep while they settle, and LAMMPS' restitution is 3.6% higher
-    // at this step: test_engine.cpp).
-    EXPECT_NEAR(phi / phi_native, 1.0, 0.01) << s;
+    // within 1.5% (the bed height is read off a rough surface of 6 mm grains over 0.2 m, a
+    // surface of only 64 columns here, and a realisation moves it by a fraction of a
+    // grain: 1 mm is 0.5%); contacts per grain within 3% (a random packing's coordination
+    // moves by a few per cent with how much energy the grains keep while they settle, and
+    // LAMMPS' dashpot lags: test_engine.cpp).
+    EXPECT_NEAR(phi / phi_native, 1.0, 0.015) << s;
     EXPECT_NEAR(z / z_native, 1.0, 0.03) << s;
     // A settled bed: no grain pressed deeper than the native bed's deepest by 20%.
     EXPECT_LT(json_number(s, "max_overlap_ratio"), 1.2 * json_number(native, "max_overlap_ratio")) << s;
@@ -64,7 +75,7 @@ TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes)
   // The fixed bed under gas (bed_test.cpp's "below lift-off", 0.6 m/s, 0.45 of lift-off),
   // every engine from the native settled bed: the same porosity, the same gradient.
   const std::string bed = " --set particles.file=" + dir + "/settle_native/bed.h5 --set gas.inflow_velocity=0.6"
-                          " --set run.duration=0.05";
+                          " --set run.duration=0.05 --set 'box.hi=[0.05, 0.3, 0.05]' --set 'fluid.cells=[5, 30, 5]'";
   const std::string ref = run("bed_6mm.yaml", dir + "/low_native", bed);
   const double g_native = json_number(ref, "dpdy_mean"), eps = json_number(ref, "bed_porosity");
   for (int ranks : {1, 2}) {
