@@ -198,23 +198,17 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
     const double h_min = std::min({h.x, h.y, h.z});
     const double nu = s.gas.viscosity / s.gas.density;
     const double visc = 2.0 * nu * (1.0 / (h.x * h.x) + 1.0 / (h.y * h.y) + 1.0 / (h.z * h.z));
-    // Above the bed the gas runs at the superficial inflow and nothing damps it: the
-    // explicit terms of the gas step grow when dt (v0 / h_y + 2 nu sum 1/h^2) > 1
-    // (fluid_service/fluid/momentum.cpp, the growth factor its own guard stops at).
-    const double free_rate = v0 / h.y + visc;
-    Criterion f{"gas CFL above the bed", dt_couple * free_rate, 0.5, 1.0, "coupling.interval", "", "", true};
-    f.basis = "interval x (v0 / h_y + 2 nu sum 1/h^2) with v0 = " + num(v0) + " m/s, h_y = " + num(h.y) +
-              " m; the gas step's growth factor passes 1 above 1";
-    f.pass = "coupling.interval <= " + num(round_down(f.warn / free_rate)) + " s";
+    // The gas leaves the bed at its interstitial speed v0 / eps and meets no drag in the
+    // freeboard just above it (and in bubbles): there the explicit terms of the gas step
+    // grow once dt (v0 / (eps h_y) + 2 nu sum 1/h^2) > 1 (fluid_service/fluid/momentum.cpp,
+    // the growth factor its own guard stops at). On the 6 mm bed the gas stopped at 1.5
+    // (0.8 m/s, 8 ms) and 1.7 (1.8 m/s, 4 ms) and ran at 0.75 and 0.85 (docs/STABILITY.md).
+    const double rate = v0 / (eps_bed * h.y) + visc;
+    Criterion f{"gas CFL (interstitial)", dt_couple * rate, 0.5, 1.0, "coupling.interval", "", "", true};
+    f.basis = "interval x (v0 / (eps h_y) + 2 nu sum 1/h^2) with v0 = " + num(v0) + " m/s, the bed's porosity eps = " +
+              num(eps_bed) + ", h_y = " + num(h.y) + " m; the gas step's growth factor passes 1 above 1";
+    f.pass = "coupling.interval <= " + num(round_down(f.warn / rate)) + " s";
     out.push_back(f);
-    // In the bed the gas runs at v0 / eps: where the drag holds it, the implicit exchange
-    // damps it; in bubbles and channels it does not (the bubbling 6 mm bed stopped at 1.8).
-    const double bed_rate = v0 / (eps_bed * h.y) + visc;
-    Criterion b{"gas CFL in the bed (interstitial)", dt_couple * bed_rate, 1.0, 0.0, "coupling.interval", "", "", true};
-    b.basis = "interval x v0 / (eps h_y) with the bed's porosity eps = " + num(eps_bed) +
-              "; bubbles carry gas at about this speed, where the drag no longer damps it";
-    b.pass = "coupling.interval <= " + num(round_down(b.warn / bed_rate)) + " s";
-    out.push_back(b);
 
     const double speed = impact;
     Criterion t{"particle travel per interval / cell", dt_couple * speed / h_min, 0.5, 0.0, "coupling.interval", "", "", true};
@@ -368,9 +362,10 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
         w.gas_cell = c;
       }
     }
+    w.gas_ijk = grid.ijk(w.gas_cell);
     if (w.gas_cfl > 1.0 && !warned_cfl_ && !scene_.coupling.adaptive) {
       warned_cfl_ = true;
-      const auto ijk = grid.ijk(w.gas_cell);
+      const auto ijk = w.gas_ijk;
       log::warn("guard: gas CFL ", w.gas_cfl, " in cell (", ijk[0], ", ", ijk[1], ", ", ijk[2], ") at ", where(),
                 " (above 1 the gas step may grow; coupling.interval <= ", round_down(interval / w.gas_cfl * 0.5),
                 " s or auto)");
@@ -388,7 +383,8 @@ void IntervalControl::update(IntervalState& s, const Watched& w, Tick tick, Tick
     s.calm_steps = 0;
     log::info("coupling interval halved to ", static_cast<double>(n / 2) * dt, " s at t = ",
               static_cast<double>(tick) * dt, " s: ", w.gas_cfl >= w.travel ? "gas CFL " : "particle travel ", worst,
-              " > ", kHigh, w.gas_cfl >= w.travel ? " in cell " + std::to_string(w.gas_cell)
+              " > ", kHigh, w.gas_cfl >= w.travel ? " in cell (" + std::to_string(w.gas_ijk[0]) + ", " +
+                                                        std::to_string(w.gas_ijk[1]) + ", " + std::to_string(w.gas_ijk[2]) + ")"
                                                   : " (particle " + std::to_string(w.particle) + ")");
     return;
   }

@@ -10,6 +10,7 @@
 // coupling interval (coupling.interval: auto) from the same quantities.
 //
 // Plain arithmetic on the scene and the state: no sockets, no files.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -78,7 +79,8 @@ int start_level(const Scene& scene, GuardInputs in);
 /// What RunWatch measured on the last step.
 struct Watched {
   double gas_cfl = 0.0;        ///< interval x max over cells of sum_e |u_e| / h_e [-]
-  std::size_t gas_cell = 0;    ///< where
+  std::size_t gas_cell = 0;    ///< where (flat index)
+  std::array<int, 3> gas_ijk{0, 0, 0};  ///< ... its (i, j, k)
   double travel = 0.0;         ///< interval x max particle speed / smallest cell size [-]
   std::size_t particle = 0;    ///< which
 };

@@ -57,13 +57,20 @@ std::string refusal(const Criterion& c) {
   return "";
 }
 
-TEST(Guards, GasCflAboveTheBedIsRefusedJustAboveOne) {
-  // dt (v0 / h_y + 2 nu (3 / h^2)) on 1 cm cells, nu = 1.8e-5 / 1.2: at v0 = 1 m/s the
-  // rate is 100 + 0.9 /s, so 1 is crossed at dt = 1 / 100.9 s.
-  const double rate = 1.0 / 0.01 + 2.0 * (1.8e-5 / 1.2) * 3.0 / (0.01 * 0.01);
+TEST(Guards, GasCflIsRefusedJustAboveOne) {
+  // dt (v0 / (eps h_y) + 2 nu (3 / h^2)) on 1 cm cells, nu = 1.8e-5 / 1.2, with eps the bed's
+  // porosity: 1 - (the grains' volume) / (box area x height of the top grain).
+  const Scene probe = bed_scene(1.0, 1e-3);
+  double volume = 0.0, top = 0.0;
+  for (const ParticleSpec& p : probe.particles) {
+    volume += std::numbers::pi / 6.0 * std::pow(p.diameter, 3);
+    top = std::max(top, p.position.y + 0.5 * p.diameter);
+  }
+  const double eps = 1.0 - volume / (0.04 * 0.04 * top);
+  const double rate = 1.0 / (eps * 0.01) + 2.0 * (1.8e-5 / 1.2) * 3.0 / (0.01 * 0.01);
   for (double f : {0.99, 1.01}) {
     const Scene s = bed_scene(1.0, f / rate);
-    const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL above the bed");
+    const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL");
     EXPECT_NEAR(c.value, f, 1e-9);
     const std::string why = refusal(c);
     if (f < 1.0) {
@@ -77,11 +84,11 @@ TEST(Guards, GasCflAboveTheBedIsRefusedJustAboveOne) {
 
 TEST(Guards, TheSuggestedIntervalPasses) {
   const Scene s = bed_scene(2.0, 0.02);
-  const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL above the bed");
+  const Criterion c = find(assess(s, estimate_inputs(s)), "gas CFL");
   ASSERT_TRUE(c.refused());
   const std::string at = c.pass.substr(c.pass.find("<= ") + 3);
   const Scene fixed = bed_scene(2.0, std::stod(at));
-  EXPECT_FALSE(find(assess(fixed, estimate_inputs(fixed)), "gas CFL above the bed").warns());
+  EXPECT_FALSE(find(assess(fixed, estimate_inputs(fixed)), "gas CFL").warns());
 }
 
 TEST(Guards, TheDemStepCriterionIsTheFractionOfTheContactTimeOfTheLightestPair) {
@@ -260,9 +267,9 @@ TEST(IntervalControl, HalvesAboveTheHighMarkAndRestoresAfterCalmStepsOnAFittingT
 }
 
 TEST(IntervalControl, StartsAtTheLongestIntervalAtWhichNoIntervalCriterionWarns) {
-  // Superficial 2 m/s on 1 cm cells: the gas CFL above the bed passes its warning (0.5) at
-  // 2.5 ms; 4 ms warns, 2 ms does not, so an automatic interval of at most 4 ms starts at
-  // 2 ms, unless the interstitial criterion (v0 / eps) asks for less.
+  // Superficial 2 m/s on 1 cm cells: the interstitial gas CFL passes its warning (0.5) below
+  // 2.5 ms; an automatic interval of at most 4 ms starts at the longest 4 ms / 2^k that
+  // no interval-bound criterion warns at, and the one twice as long warns.
   const Scene s = bed_scene(2.0, 1e-3, {"coupling.interval=auto", "coupling.max_interval=4e-3"});
   ASSERT_TRUE(s.coupling.adaptive);
   GuardInputs in = estimate_inputs(s);

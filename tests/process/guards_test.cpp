@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "process.hpp"
 
@@ -15,18 +16,29 @@ namespace {
 
 std::string tiny_bed() { return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml"; }
 
-// tiny_bed.yaml: 1 cm cells, inflow 0.5 m/s. The gas CFL above the bed,
-// dt (v0 / h_y + 2 nu (3 / h^2)) = dt (50 + 0.9) /s, passes 1 at dt = 19.65 ms.
+// tiny_bed.yaml: 1 cm cells, inflow 0.5 m/s. The interstitial gas CFL,
+// dt (v0 / (eps h_y) + 2 nu (3 / h^2)) = dt (0.5 / (eps 0.01) + 0.9) /s with the bed's
+// porosity eps as --check prints it (its estimate is tested in test_guards.cpp), passes 1
+// at dt_1: 2% above is refused, 2% below passes with a warning.
 TEST(Guards, CheckRefusesAnIntervalJustAboveTheGasLimitAndPassesOneJustBelow) {
-  const Finished above = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=0.0200", 30);
+  const Finished probe = run_command(coupler_exe() + " " + tiny_bed() + " --check", 30);
+  ASSERT_EQ(probe.status, 0) << probe.output;
+  const std::size_t at = probe.output.find("the bed's porosity eps = ");
+  ASSERT_NE(at, std::string::npos) << probe.output;
+  const double eps = std::stod(probe.output.substr(at + 25));
+  const double dt_1 = 1.0 / (0.5 / (eps * 0.01) + 2.0 * (1.8e-5 / 1.2) * 3.0 / 1e-4);
+  char above_dt[32], below_dt[32];
+  std::snprintf(above_dt, sizeof above_dt, "%.6g", 1.02 * dt_1);
+  std::snprintf(below_dt, sizeof below_dt, "%.6g", 0.98 * dt_1);
+  const Finished above = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=" + above_dt, 30);
   EXPECT_EQ(above.status, 2) << above.output;
-  EXPECT_NE(above.output.find("coupling.interval: gas CFL above the bed is 1.02, above its limit 1; passes at "
-                              "coupling.interval <= 0.00982 s"),
+  EXPECT_NE(above.output.find("coupling.interval: gas CFL (interstitial) is 1.02, above its limit 1; passes at "
+                              "coupling.interval <= "),
             std::string::npos)
       << above.output;
-  const Finished below = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=0.0193", 30);
+  const Finished below = run_command(coupler_exe() + " " + tiny_bed() + " --check --set coupling.interval=" + below_dt, 30);
   EXPECT_EQ(below.status, 0) << below.output;
-  EXPECT_NE(below.output.find("warning: gas CFL above the bed = 0.982"), std::string::npos) << below.output;
+  EXPECT_NE(below.output.find("warning: gas CFL (interstitial) = 0.98"), std::string::npos) << below.output;
 }
 
 TEST(Guards, ARunBeyondAHardLimitIsRefusedBeforeItsFirstStep) {
@@ -44,7 +56,7 @@ TEST(Guards, ARunBeyondAHardLimitIsRefusedBeforeItsFirstStep) {
 }
 
 // The tiny bed at 0.5 m/s (below its lift-off of about 1.4 m/s) for 0.4 s, the mean
-// gradient of the second half: refused at a fixed 25 ms interval (gas CFL 1.27), it runs
+// gradient of the second half: refused at a fixed 25 ms interval (gas CFL 1.8), it runs
 // under auto with that as its longest interval, and its gradient is that of a fixed 0.5 ms
 // within 1% (the bound; a fixed bed's gradient is the steady Ergun-like drag, set
 // by the porosity, not by the step).
