@@ -1,11 +1,16 @@
 #!/usr/bin/python3
 """Classifies every point of a stability study and draws its maps (docs/STABILITY.md).
 
-usage: bench/stability/classify.py STUDY.yaml [OUT]
+usage: bench/stability/classify.py STUDY.yaml [OUT] [--across KEY] [--down KEY]
 
-Run the study first (`scripts/study STUDY.yaml --jobs 2`; OUT defaults to
-runs/study_<name>). The study's `grid` names the two knobs of the maps; its reference is
-the row's settings at their defaults. Each point is one of:
+Run the study first (`scripts/study STUDY.yaml --jobs 1`; OUT defaults to
+runs/study_<name>). The knobs of the maps are the study's `grid` keys, or where it has no
+grid, the keys of its variants' names written as a grid's are (`exchange=explicit,
+interval=0.001`: a knob that is no single scene key, such as the exchange treatment). The
+first knob goes across and the second down unless --across / --down name another knob or
+`v0` (the inflow velocity); every further knob, the bed and the velocity (unless it is an
+axis) make one map each. The reference of a point is its bed's reference run at the same
+velocity (the row's settings at their defaults). Each point is one of:
 
   accurate      finished, its bed pressure gradient within 2% of the reference point of
                 its row (bed and velocity), or within twice their combined standard error
@@ -17,12 +22,17 @@ the row's settings at their defaults. Each point is one of:
   silent        finished "ok" but wrong in a way a guard should have caught: non-finite
                 values, an overlap above 5% of the diameter, a pressure solve left above
                 1e-6 of its residual, a solid-volume or momentum exchange residual above
-                1e-6, or a particle centre outside the box at the end;
+                1e-6, a particle centre outside the box at the end, or particles lost
+                (fewer in the last frame than the run started with, through closed walls);
   crashed       ended without a summary.
 
+The reason of a finished point also names the porosity floor where it acted (its count of
+cell hits; the answer it changes is judged against the reference like any other) and the
+largest overlap where it is above 1% of the diameter.
+
 Writes OUT/stability.md (one row per point, with the reason) and OUT/map_<bed>_v<v0>.png
-per bed and velocity (the first grid key across, the second down). Kinetic energy is not
-checked for growth: in a bed the gas is a source.
+per bed and velocity (with _<knob>=<value> per further knob; without _v<v0> where the
+velocity is an axis). Kinetic energy is not checked for growth: in a bed the gas is a source.
 """
 import csv
 import json
@@ -63,6 +73,8 @@ def silent_reason(s, run_dir):
             x = h[f"frames/{last}/particles/position"][()]
     except (OSError, KeyError) as e:
         return f"run.h5 unreadable ({e})"
+    if "particles" in s and len(x) < s["particles"]:
+        return f"{s['particles'] - len(x)} of {s['particles']} particles lost by the end"
     lo, hi = s["grid"]["lo"], s["grid"]["hi"]
     out = [(i, k) for k in range(3) for i in np.nonzero((x[:, k] < lo[k]) | (x[:, k] > hi[k]))[0][:1]]
     if out:
@@ -75,6 +87,58 @@ def silent_reason(s, run_dir):
         if c.get(key, 0.0) > RESIDUAL:
             return f"{key} {c[key]:.2g}"
     return ""
+
+
+def notes(s):
+    """What a finished run's summary says beside its class: the porosity floor's hits and a
+    largest overlap above 1% of the diameter."""
+    out = []
+    hits = s.get("coupling", {}).get("porosity_floor_hits", 0)
+    if hits:
+        out.append(f"porosity floor hit {hits} times (porosity before it down to "
+                   f"{s['coupling'].get('min_porosity_before_floor', float('nan')):.3g})")
+    if s.get("max_overlap_ratio", 0.0) > 0.01:
+        out.append(f"overlap {s['max_overlap_ratio']:.3g} of a diameter at the end")
+    return "; ".join(out)
+
+
+def config_values(config):
+    """The knobs of a point from its variant's name (`a=x,b=y`), {} for the reference."""
+    return dict(p.split("=", 1) for p in config.split(",")) if "=" in config else {}
+
+
+def knobs(study, rows):
+    """The knobs of a study's maps: its grid keys' last parts, or else the keys of its
+    variants' names in the order they first appear."""
+    if study.get("grid"):
+        return [k.split(".")[-1] for k in study["grid"]]
+    order = []
+    for r in rows:
+        for k in config_values(r["config"]):
+            if k not in order:
+                order.append(k)
+    return order
+
+
+def axis_values(study, rows, knob):
+    """The values of a knob in the order the study gives them."""
+    if knob == "v0":
+        return list(dict.fromkeys(r["velocity"] for r in rows))
+    for k, values in (study.get("grid") or {}).items():
+        if k.split(".")[-1] == knob:
+            return [scalar(v) for v in values]
+    return list(dict.fromkeys(config_values(r["config"])[knob] for r in rows if knob in config_values(r["config"])))
+
+
+def scalar(value):
+    """A YAML value as scripts/study names it in a grid variant."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, str):
+        return value
+    return yaml.safe_dump(value, default_flow_style=True, width=10000).strip()
 
 
 def classify(row, summary, reference, reason_if_silent):
@@ -98,21 +162,35 @@ def classify(row, summary, reference, reason_if_silent):
     return ("accurate" if abs(g - g0) <= bound else "inaccurate"), f"{100 * dev:+.2f}% of the reference"
 
 
-def main():
-    if len(sys.argv) not in (2, 3):
+def main(argv):
+    args, across, down = [], None, None
+    it = iter(argv)
+    for a in it:
+        if a in ("--across", "--down"):
+            value = next(it, None)
+            if value is None:
+                print(__doc__.strip(), file=sys.stderr)
+                return 2
+            across, down = (value, down) if a == "--across" else (across, value)
+        else:
+            args.append(a)
+    if len(args) not in (1, 2):
         print(__doc__.strip(), file=sys.stderr)
         return 2
-    with open(sys.argv[1]) as f:
+    with open(args[0]) as f:
         study = yaml.safe_load(f)
-    out = sys.argv[2] if len(sys.argv) == 3 else os.path.join("runs", f"study_{study['name']}")
-    keys = list(study["grid"])
-    if len(keys) != 2:
-        print("bench/stability/classify.py: the study's grid must have two keys (the map's axes)", file=sys.stderr)
-        return 2
-    axes = [[str(v) for v in study["grid"][k]] for k in keys]
-    short = [k.split(".")[-1] for k in keys]
+    out = args[1] if len(args) == 2 else os.path.join("runs", f"study_{study['name']}")
     with open(os.path.join(out, "study.csv")) as f:
         rows = list(csv.DictReader(f))
+    short = knobs(study, rows)
+    x_key = across or next((k for k in short if k != down), None)
+    rest = [k for k in short if k != x_key]
+    y_key = down or (rest[0] if rest else None)
+    if x_key is None or y_key is None or x_key == y_key or any(k not in short + ["v0"] for k in (x_key, y_key)):
+        print(f"bench/stability/classify.py: a map needs two knobs (have {', '.join(short + ['v0'])})", file=sys.stderr)
+        return 2
+    panel_keys = [k for k in short if k not in (x_key, y_key)]
+    axes = [axis_values(study, rows, x_key), axis_values(study, rows, y_key)]
     refs = {(r["bed"], r["velocity"]): r for r in rows if r["config"] == "reference" and r["status"] == "ok"}
     results = []
     for r in rows:
@@ -123,24 +201,33 @@ def main():
             s = None
         silent = silent_reason(s, r["run"]) if s and s.get("status") == "ok" else ""
         cls, why = classify(r, s, refs.get((r["bed"], r["velocity"])), silent)
-        results.append((r, cls, why))
-    lines = [f"Stability of `{sys.argv[1]}` ({out}): {', '.join(f'{c} {sum(1 for _, k, _ in results if k == c)}' for c in CLASSES)}",
-             "", "| bed | v0 | " + " | ".join(short) + " | class | why |", "|" + "---|" * (4 + len(short))]
-    for r, cls, why in results:
-        values = dict(p.split("=", 1) for p in r["config"].split(",")) if "=" in r["config"] else {}
+        extra = notes(s) if s and s.get("status") == "ok" else ""
+        results.append((r, cls, why, extra))
+    lines = [f"Stability of `{args[0]}` ({out}): {', '.join(f'{c} {sum(1 for x in results if x[1] == c)}' for c in CLASSES)}",
+             "", "| bed | v0 | " + " | ".join(short) + " | class | why | notes |", "|" + "---|" * (5 + len(short))]
+    for r, cls, why, extra in results:
+        values = config_values(r["config"])
         lines.append(f"| {r['bed']} | {r['velocity']} | " + " | ".join(values.get(k, "(reference)") for k in short)
-                     + f" | {cls} | {why.replace('|', '/')} |")
+                     + f" | {cls} | {why.replace('|', '/')} | {extra.replace('|', '/')} |")
     with open(os.path.join(out, "stability.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
     plt = pyplot()
     made = []
-    for bed, v in dict.fromkeys((r["bed"], r["velocity"]) for r, _, _ in results):
+
+    def value(r, knob):
+        return r["velocity"] if knob == "v0" else config_values(r["config"]).get(knob)
+
+    panels = dict.fromkeys((r["bed"], None if "v0" in (x_key, y_key) else r["velocity"])
+                           + tuple(value(r, k) for k in panel_keys) for r, _, _, _ in results if "=" in r["config"])
+    for panel in panels:
+        bed, v, extra_values = panel[0], panel[1], panel[2:]
         grid = {}
-        for r, cls, why in results:
-            if r["bed"] == bed and r["velocity"] == v and "=" in r["config"]:
-                values = dict(p.split("=", 1) for p in r["config"].split(","))
-                grid[(values[short[0]], values[short[1]])] = (cls, why)
+        for r, cls, why, _ in results:
+            if (r["bed"] != bed or "=" not in r["config"] or (v is not None and r["velocity"] != v)
+                    or tuple(value(r, k) for k in panel_keys) != extra_values):
+                continue
+            grid[(value(r, x_key), value(r, y_key))] = (cls, why)
         fig, ax = plt.subplots(figsize=(1.3 * len(axes[0]) + 2.5, 0.8 * len(axes[1]) + 1.8))
         for i, a in enumerate(axes[0]):
             for j, b in enumerate(axes[1]):
@@ -152,11 +239,14 @@ def main():
         ax.set_ylim(0, len(axes[1]))
         ax.set_xticks([i + 0.5 for i in range(len(axes[0]))], axes[0])
         ax.set_yticks([j + 0.5 for j in range(len(axes[1]))], axes[1])
-        ax.set_xlabel(keys[0])
-        ax.set_ylabel(keys[1])
-        ax.set_title(f"bed {bed}, v0 = {v} m/s", fontsize=9)
+        names = {k.split(".")[-1]: k for k in (study.get("grid") or {})}
+        ax.set_xlabel(names.get(x_key, "v0 [m/s]" if x_key == "v0" else x_key))
+        ax.set_ylabel(names.get(y_key, "v0 [m/s]" if y_key == "v0" else y_key))
+        title = [f"bed {bed}"] + ([f"v0 = {v} m/s"] if v is not None else []) + [f"{k} = {x}" for k, x in zip(panel_keys, extra_values)]
+        ax.set_title(", ".join(title), fontsize=9)
         fig.tight_layout()
-        path = os.path.join(out, f"map_{bed}_v{v}.png")
+        name = f"map_{bed}" + (f"_v{v}" if v is not None else "") + "".join(f"_{k}={x}" for k, x in zip(panel_keys, extra_values))
+        path = os.path.join(out, name + ".png")
         fig.savefig(path, dpi=110)
         plt.close(fig)
         made.append(path)
@@ -165,4 +255,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
