@@ -104,7 +104,9 @@ def notes(s):
 
 def config_values(config):
     """The knobs of a point from its variant's name (`a=x,b=y`), {} for the reference."""
-    return dict(p.split("=", 1) for p in config.split(",")) if "=" in config else {}
+    import re
+    parts = re.split(r",(?=[A-Za-z_][A-Za-z0-9_]*=)", config)  # a value may hold commas: cells=[5, 15, 5]
+    return dict(p.split("=", 1) for p in parts) if "=" in config else {}
 
 
 def knobs(study, rows):

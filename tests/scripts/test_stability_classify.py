@@ -97,6 +97,10 @@ class Knobs(unittest.TestCase):
         self.assertEqual(c.axis_values({}, self.rows, "exchange"), ["explicit", "implicit"])
         self.assertEqual(c.axis_values({}, self.rows, "interval"), ["0.001", "0.002"])
 
+    def test_a_value_may_hold_commas(self):
+        self.assertEqual(c.config_values("cells=[5, 15, 5],porosity_scheme=centre"),
+                         {"cells": "[5, 15, 5]", "porosity_scheme": "centre"})
+
 
 class WholeStudy(unittest.TestCase):
     def test_the_velocity_across_and_a_further_knob_as_panels(self):
