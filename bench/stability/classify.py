@@ -89,16 +89,28 @@ def silent_reason(s, run_dir):
     return ""
 
 
-def notes(s):
+def peak_overlap(run_dir):
+    """The largest overlap / diameter of a run's series (sampled once per coupling step), or None."""
+    try:
+        import h5py
+        with h5py.File(os.path.join(run_dir, "run.h5"), "r") as h:
+            return float(max(h["series/max_overlap_ratio"][()]))
+    except (ImportError, OSError, KeyError, ValueError):
+        return None
+
+
+def notes(s, overlap=None):
     """What a finished run's summary says beside its class: the porosity floor's hits and a
-    largest overlap above 1% of the diameter."""
+    largest overlap (of the series where given, else at the end) above 1% of the diameter."""
     out = []
     hits = s.get("coupling", {}).get("porosity_floor_hits", 0)
     if hits:
         out.append(f"porosity floor hit {hits} times (porosity before it down to "
                    f"{s['coupling'].get('min_porosity_before_floor', float('nan')):.3g})")
-    if s.get("max_overlap_ratio", 0.0) > 0.01:
+    if overlap is None and s.get("max_overlap_ratio", 0.0) > 0.01:
         out.append(f"overlap {s['max_overlap_ratio']:.3g} of a diameter at the end")
+    elif overlap is not None and overlap > 0.01:
+        out.append(f"peak overlap {overlap:.3g} of a diameter")
     return "; ".join(out)
 
 
@@ -141,6 +153,27 @@ def scalar(value):
     if isinstance(value, str):
         return value
     return yaml.safe_dump(value, default_flow_style=True, width=10000).strip()
+
+
+def panel_title(bed, v, keys, values):
+    return ", ".join([f"bed {bed}"] + ([f"v0 = {v} m/s"] if v is not None else []) + [f"{k} = {x}" for k, x in zip(keys, values)])
+
+
+def grid_table(title, x_key, y_key, axes, grid):
+    """A map as a markdown table: each cell its class, with the deviation from the reference
+    where it finished, or the start of the message that stopped or refused it."""
+    def cell(a, b):
+        cls, why = grid.get((a, b), ("", ""))
+        if cls in ("accurate", "inaccurate") and "%" in why:
+            return f"{cls} ({why.split('%')[0]}%)"
+        if cls in ("stopped", "refused", "silent"):
+            short = why.split("failed: ")[-1].split(" (refused by")[0]
+            return f"{cls}: {short[:90].replace('|', '/')}"
+        return cls
+    lines = [f"{title}:", "", f"| {y_key} \\ {x_key} | " + " | ".join(axes[0]) + " |", "|---|" + "---|" * len(axes[0])]
+    for b in axes[1]:
+        lines.append(f"| {b} | " + " | ".join(cell(a, b) for a in axes[0]) + " |")
+    return "\n".join(lines)
 
 
 def classify(row, summary, reference, reason_if_silent):
@@ -203,7 +236,7 @@ def main(argv):
             s = None
         silent = silent_reason(s, r["run"]) if s and s.get("status") == "ok" else ""
         cls, why = classify(r, s, refs.get((r["bed"], r["velocity"])), silent)
-        extra = notes(s) if s and s.get("status") == "ok" else ""
+        extra = notes(s, peak_overlap(r["run"])) if s and s.get("status") == "ok" else ""
         results.append((r, cls, why, extra))
     lines = [f"Stability of `{args[0]}` ({out}): {', '.join(f'{c} {sum(1 for x in results if x[1] == c)}' for c in CLASSES)}",
              "", "| bed | v0 | " + " | ".join(short) + " | class | why | notes |", "|" + "---|" * (5 + len(short))]
@@ -215,7 +248,7 @@ def main(argv):
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
     plt = pyplot()
-    made = []
+    made, tables = [], []
 
     def value(r, knob):
         return r["velocity"] if knob == "v0" else config_values(r["config"]).get(knob)
@@ -230,6 +263,7 @@ def main(argv):
                     or tuple(value(r, k) for k in panel_keys) != extra_values):
                 continue
             grid[(value(r, x_key), value(r, y_key))] = (cls, why)
+        tables.append(grid_table(panel_title(bed, v, panel_keys, extra_values), x_key, y_key, axes, grid))
         fig, ax = plt.subplots(figsize=(1.3 * len(axes[0]) + 2.5, 0.8 * len(axes[1]) + 1.8))
         for i, a in enumerate(axes[0]):
             for j, b in enumerate(axes[1]):
@@ -244,14 +278,16 @@ def main(argv):
         names = {k.split(".")[-1]: k for k in (study.get("grid") or {})}
         ax.set_xlabel(names.get(x_key, "v0 [m/s]" if x_key == "v0" else x_key))
         ax.set_ylabel(names.get(y_key, "v0 [m/s]" if y_key == "v0" else y_key))
-        title = [f"bed {bed}"] + ([f"v0 = {v} m/s"] if v is not None else []) + [f"{k} = {x}" for k, x in zip(panel_keys, extra_values)]
-        ax.set_title(", ".join(title), fontsize=9)
+        ax.set_title(panel_title(bed, v, panel_keys, extra_values), fontsize=9)
         fig.tight_layout()
         name = f"map_{bed}" + (f"_v{v}" if v is not None else "") + "".join(f"_{k}={x}" for k, x in zip(panel_keys, extra_values))
         path = os.path.join(out, name + ".png")
         fig.savefig(path, dpi=110)
         plt.close(fig)
         made.append(path)
+    with open(os.path.join(out, "stability.md"), "a") as f:
+        f.write("\n" + "\n\n".join(tables) + "\n")
+    print("\n" + "\n\n".join(tables))
     print("results: " + ", ".join([os.path.join(out, "stability.md")] + made))
     return 0
 

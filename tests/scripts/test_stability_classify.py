@@ -81,6 +81,9 @@ class SilentChecks(unittest.TestCase):
                    "coupling": {"porosity_floor_hits": 12, "min_porosity_before_floor": -0.4}}
         self.assertEqual(c.notes(floored), "porosity floor hit 12 times (porosity before it down to -0.4); "
                                            "overlap 0.02 of a diameter at the end")
+        self.assertEqual(c.notes(OK, overlap=0.03), "peak overlap 0.03 of a diameter")
+        with tempfile.TemporaryDirectory() as d:
+            self.assertEqual(c.peak_overlap(run_dir(d, overlap=0.004)), 0.004)
 
 
 class Knobs(unittest.TestCase):
@@ -100,6 +103,17 @@ class Knobs(unittest.TestCase):
     def test_a_value_may_hold_commas(self):
         self.assertEqual(c.config_values("cells=[5, 15, 5],porosity_scheme=centre"),
                          {"cells": "[5, 15, 5]", "porosity_scheme": "centre"})
+
+
+class Table(unittest.TestCase):
+    def test_a_map_as_a_table_with_deviations_and_messages(self):
+        grid = {("1", "a"): ("accurate", "+0.50% of the reference"),
+                ("2", "a"): ("stopped", "fluid_service (pid 1) failed: fluid step 3: the explicit terms would grow"),
+                ("1", "b"): ("refused", "dem.time_step_fraction: too big (refused by dem_service)")}
+        self.assertEqual(c.grid_table("t", "x", "y", [["1", "2"], ["a", "b"]], grid).splitlines(),
+                         ["t:", "", "| y \\ x | 1 | 2 |", "|---|---|---|",
+                          "| a | accurate (+0.50%) | stopped: fluid step 3: the explicit terms would grow |",
+                          "| b | refused: dem.time_step_fraction: too big |  |"])
 
 
 class WholeStudy(unittest.TestCase):
