@@ -38,7 +38,7 @@ DEFAULTS = {"d": 0.006, "d_f": None, "rho_s": 1000.0, "rho_g": 1.2, "eta": 1.8e-
 def contact(p):
     m = p["rho_s"] * math.pi / 6 * p["d"] ** 3
     m_eff = m / 2
-    ln_e = math.log(p["e"])
+    ln_e = math.log(p["e"]) if p["e"] < 1 else 0.0
     zeta = -ln_e / math.sqrt(math.pi ** 2 + ln_e ** 2)
     c = 2 * zeta * math.sqrt(p["k"] * m_eff)
     t_c = math.pi / math.sqrt(p["k"] / m_eff - (c / (2 * m_eff)) ** 2)
@@ -105,8 +105,11 @@ def main(argv):
             return 2
         k, v = a.split("=", 1)
         p[k] = float(v)
-    for name, part in (("contact", contact), ("drag", drag), ("gas", gas), ("bed", bed)):
-        print(f"{name}: " + ", ".join(f"{k} {v:.4g}" for k, v in part(p).items()))
+    try:
+        for name, part in (("contact", contact), ("drag", drag), ("gas", gas), ("bed", bed)):
+            print(f"{name}: " + ", ".join(f"{k} {v:.4g}" for k, v in part(p).items()))
+    except BrokenPipeError:  # | head
+        pass
     return 0
 
 
