@@ -4,17 +4,14 @@
 #include <initializer_list>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "plumbing/h5.hpp"
 
 namespace cgc::plumbing {
 namespace {
 
 /// A number that reads back to the same double.
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return exact_text(v); }
 
 /// A DataItem naming dataset `path` of `h5`; run.h5 stores every dataset as native
 /// doubles (h5.cpp), which XDMF calls Float of precision 8.

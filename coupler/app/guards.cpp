@@ -11,17 +11,14 @@
 #include "core/log.hpp"
 #include "core/sphere.hpp"
 #include "core/spring_dashpot.hpp"
+#include "core/text.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/mapping.hpp"
 
 namespace cgc::coupler {
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string num(double v) { return short_text(v); }
 
 Grid grid_of(const Scene& s) { return {s.fluid.cells[0], s.fluid.cells[1], s.fluid.cells[2], s.box_lo, s.box_hi}; }
 Vec3 cell_size(const Scene& s) { return grid_of(s).spacing(); }

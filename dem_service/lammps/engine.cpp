@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/sphere.hpp"
+#include "core/text.hpp"
 #include "dem/bed.hpp"
 #include "dem/contact.hpp"
 #include "dem/linear_spring_dashpot.hpp"
@@ -25,11 +26,7 @@ namespace cgc::dem_lammps {
 namespace {
 
 /// A number as LAMMPS input text, exact to the last bit.
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string num(double v) { return exact_text(v); }
 
 /// Broadcasts `bytes` from rank 0 in pieces MPI's int counts can hold.
 void broadcast_bytes(std::string& bytes, MPI_Comm comm) {

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/text.hpp"
 #include "app/guards.hpp"
 #include "core/error.hpp"
 #include "scene_fixture.hpp"
@@ -20,11 +21,7 @@ using testing::small_scene;
 using testing::state_of;
 
 /// `v` with every digit (std::to_string keeps six decimals).
-std::string exact(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string exact(double v) { return exact_text(v); }
 
 /// A scene of resolved 6 mm grains (2500 kg/m^3) on 1 cm cells with inflow `v0`.
 Scene bed_scene(double v0, double interval, std::vector<std::string> more = {}) {
