@@ -2,7 +2,8 @@
 # 2.2 x the measured lift-off velocity of 1.39 m/s) across, the coupling interval (= the gas
 # step) down, on the resolved 6 mm bed under its lid (dem.walls.y_max: true, the top wall
 # 0.1 m above the settled bed's surface), 0.2 s each from the settled bed: at 3 m/s the bed
-# is thrown against the lid. The open top (dem.walls.y_max: false) is not built yet: add
+# is thrown against the lid. The reference of each velocity is the scene at a 0.5 ms
+# interval (the scene's 1 ms is a point of the map). The open top (dem.walls.y_max: false) is not built yet: add
 # false to the grid once particles leaving the box are removed and counted.
 #   scripts/study bench/stability/inflow.yaml --jobs 1 && bench/stability/classify.py bench/stability/inflow.yaml --across v0 --down interval
 # About 15 minutes on one core. Needs runs/settle_6mm/bed.h5.
@@ -15,7 +16,7 @@ set:
 beds:
   - name: 6mm
     scene: scenes/bed_6mm.yaml
-    reference: scenes/bed_6mm.yaml
+    reference: {scene: scenes/bed_6mm.yaml, set: {coupling.interval: 5.0e-4}}
 grid:
-  coupling.interval: [5.0e-4, 1.0e-3, 2.0e-3]
+  coupling.interval: [1.0e-3, 2.0e-3, 4.0e-3]
   dem.walls.y_max: [true]
