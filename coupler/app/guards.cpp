@@ -251,6 +251,16 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
               " of them; the centre scheme puts a whole grain in one cell";
     v.pass = centre ? "coupling.porosity_scheme: smoothed" : "fewer fluid.cells";
     out.push_back(v);
+
+    if (in.floor_hits >= 0.0) {
+      // Where the floor acts, the mapped porosity is not the bed's: the bed's drag there is
+      // that of porosity coupling.porosity_floor (the coarse-cell map: +5.6-7.7%).
+      Criterion fh{"porosity floor hits at the start", in.floor_hits, 0.0, 0.0, "coupling.porosity_scheme", "", "", false};
+      fh.basis = "cells of the first mapping whose porosity fell below coupling.porosity_floor = " +
+                 num(s.coupling.porosity_floor) + " (" + scheme + " porosity)";
+      fh.pass = "coupling.porosity_scheme: smoothed, or fewer fluid.cells";
+      out.push_back(fh);
+    }
   }
   return out;
 }

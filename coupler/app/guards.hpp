@@ -53,6 +53,7 @@ struct GuardInputs {
   double packing = 0.0;       ///< bulk solid fraction of the bed [-]
   double bed_height = 0.0;    ///< above box.lo [m]
   double max_speed = 0.0;     ///< fastest particle at the start [m/s]
+  double floor_hits = -1.0;   ///< cells the porosity floor acted on in the first mapping; < 0: not mapped yet
 };
 
 /// The inputs from the scene alone (for --check): the bed from its particles, the DEM's

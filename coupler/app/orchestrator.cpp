@@ -99,7 +99,9 @@ void Orchestrator::set_up() {
     log::info("coupling.interval auto: starting at ", interval(), " s (max ", time_.coupling_interval(),
               " s, min ", time_.seconds(n >> kIntervalLevels), " s)");
   }
-  enforce(assess(scene_, run_inputs(scene_, step, state_.particles, interval())));
+  GuardInputs guard_in = run_inputs(scene_, step, state_.particles, interval());
+  if (interphase_) guard_in.floor_hits = static_cast<double>(interphase_->floor_hits());
+  enforce(assess(scene_, guard_in));
   watch_ = std::make_unique<RunWatch>(scene_);
   SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};
   const Scene::Run::Skip& skip = scene_.run.skip;

@@ -165,6 +165,19 @@ TEST(Guards, AWholeGrainInACellIsRefusedUnderTheCentreScheme) {
   EXPECT_FALSE(find(assess(smooth, estimate_inputs(smooth)), "particle volume / cell volume").refused());
 }
 
+TEST(Guards, PorosityFloorHitsOfTheFirstMappingWarnOnlyOnceTheyAreKnown) {
+  const Scene s = bed_scene(0.5, 1e-3);
+  GuardInputs in = estimate_inputs(s);  // --check: nothing mapped yet
+  for (const Criterion& c : assess(s, in)) EXPECT_EQ(c.quantity.find("porosity floor"), std::string::npos);
+  in.floor_hits = 0.0;
+  EXPECT_FALSE(find(assess(s, in), "porosity floor hits").warns());
+  in.floor_hits = 3.0;
+  const Criterion c = find(assess(s, in), "porosity floor hits");
+  EXPECT_TRUE(c.warns());
+  EXPECT_FALSE(c.refused());
+  EXPECT_EQ(c.key, "coupling.porosity_scheme");
+}
+
 TEST(Guards, TheWatchStopsANonFiniteParticleNamingIt) {
   const Scene s = small_scene();
   CouplerState st = state_of(s);
