@@ -126,7 +126,10 @@ TEST(HostileInput, FrameOf600MBIsRefusedBeforeItIsReadAndTheRunGoesOn) {
 TEST(HostileInput, ProcessesThatAreNoServiceOfTheRunAreLoggedAndDropped) {
   const std::string dir = fresh_dir("intruders");
   BackgroundRun run(scene_path("falling_particle.yaml") + " --out " + dir +
-                        " --set run.duration=2 --set fluid.model=none --set fluid.cells=[1,1,1]",
+                        " --set run.duration=2 --set fluid.model=none --set fluid.cells=[1,1,1]"
+                        // Without gas a grain may fall the whole 25 m box: at 1e4 N/m that impact is
+                        // refused (an overlap of 0.29 d, guards.hpp); 1e5 N/m gives 0.09 d. The run is only a vehicle.
+                        " --set dem.stiffness=1e5",
                     dir + "/run.out");
   ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "coupling steps", 60)) << read_file(dir + "/run.out");
   const std::string endpoint = "ipc://" + dir + "/coupler.sock";
