@@ -23,7 +23,10 @@ velocity (the row's settings at their defaults). Each point is one of:
                 values, an overlap above 5% of the diameter, a pressure solve left above
                 1e-6 of its residual, a solid-volume or momentum exchange residual above
                 1e-6, a particle centre outside the box at the end, or particles lost
-                (fewer in the last frame than the run started with, through closed walls);
+                (fewer in the last frame than the run started with, through closed walls),
+                or the porosity floor acting on more than 1% of the gas cells per
+                coupling step on average (the gas then flows through a porosity the
+                particles do not have; the run warns once, at the first hit);
   crashed       ended without a summary.
 
 The reason of a finished point also names the porosity floor where it acted (its count of
@@ -52,6 +55,7 @@ COLOURS = {"accurate": "#4caf50", "inaccurate": "#ffb300", "refused": "#90a4ae",
 TOLERANCE = 0.02
 MAX_OVERLAP = 0.05
 RESIDUAL = 1e-6
+FLOOR_SHARE = 0.01  # the porosity floor acting on more than this share of the cells, per coupling step
 
 
 def silent_reason(s, run_dir):
@@ -86,6 +90,12 @@ def silent_reason(s, run_dir):
     for key in ("worst_momentum_residual", "worst_solid_volume_residual"):
         if c.get(key, 0.0) > RESIDUAL:
             return f"{key} {c[key]:.2g}"
+    cells = math.prod(s["grid"].get("cells", [0]))
+    if c.get("porosity_floor_hits", 0) and s.get("coupling_steps") and cells:
+        share = c["porosity_floor_hits"] / (s["coupling_steps"] * cells)
+        if share > FLOOR_SHARE:
+            return (f"porosity floor on {100 * share:.3g}% of the cells per coupling step (porosity before it "
+                    f"down to {c.get('min_porosity_before_floor', float('nan')):.3g})")
     return ""
 
 

@@ -74,6 +74,14 @@ class SilentChecks(unittest.TestCase):
             self.assertIn("1 of 3 particles lost", c.silent_reason({**OK, "particles": 3}, run_dir(d, count=2)))
         with tempfile.TemporaryDirectory() as d:
             self.assertEqual(c.silent_reason({**OK, "particles": 3}, run_dir(d, count=3)), "")
+        # The floor on 2% of 1000 cells per step over 10 steps is silent; on 0.5% it is not.
+        floored = {**OK, "grid": {**GRID, "cells": [10, 10, 10]}, "coupling_steps": 10,
+                   "coupling": {"porosity_floor_hits": 200, "min_porosity_before_floor": -0.8}}
+        with tempfile.TemporaryDirectory() as d:
+            self.assertEqual(c.silent_reason(floored, run_dir(d)),
+                             "porosity floor on 2% of the cells per coupling step (porosity before it down to -0.8)")
+        with tempfile.TemporaryDirectory() as d:
+            self.assertEqual(c.silent_reason({**floored, "coupling": {"porosity_floor_hits": 50}}, run_dir(d)), "")
 
     def test_notes_name_the_porosity_floor_and_a_large_overlap(self):
         self.assertEqual(c.notes(OK), "")
