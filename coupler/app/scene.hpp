@@ -68,6 +68,8 @@ struct Scene {
   struct Dem {
     Vec3 gravity{0.0, -9.81, 0.0};
     std::string contact_law = "linear_spring_dashpot";  ///< a law the DEM service offers
+    /// The DEM program (dem.engine): "native" (dem_service) or "lammps" (dem_lammps over MPI).
+    std::string engine = "native";
     double k_n = 1e4, restitution = 0.5, friction = 0.1, k_t_ratio = 2.0 / 7.0;
     double damping_t_ratio = 2.0 / 7.0;  ///< C_t / C_n
     double skin = 0.0;               ///< neighbour-list skin [m]; 0: the DEM decides
@@ -90,9 +92,14 @@ struct Scene {
   /// The initial particles: the explicit list, then the lattice fill, or a saved bed.
   std::vector<ParticleSpec> particles;
   std::string particles_file;        ///< the saved bed they were read from ("" if none)
+  double saved_bed_stiffness = 0.0;  ///< the dem.stiffness that bed was made with [N/m]; 0: unknown
 
   struct Coupling {
-    double interval = 1e-3;          ///< coupling step = fluid step [s]
+    /// Coupling step = fluid step [s]; with `adaptive`, the longest (coupling.max_interval),
+    /// which the run divides by 2^level (guards.hpp, choose_interval and IntervalControl).
+    double interval = 1e-3;
+    bool adaptive = false;           ///< coupling.interval: auto
+    double max_interval = 4e-3;      ///< coupling.max_interval [s]
     std::string drag_law = "single_sphere_dalla_valle";
     std::string scheme = "serial";   ///< serial (staggered) | parallel (Jacobi)
     bool linearised_drag = false;    ///< DEM re-evaluates beta_i (u_i - v) every substep
