@@ -4,7 +4,7 @@
 # (settled at k_n = 1e4 N/m). The DEM step follows the contact time (0.05 t_c), so the cost
 # grows as sqrt(k_n): a k_n = 1e6 point takes ten times the DEM steps of the reference.
 #   scripts/study bench/stability/contacts.yaml --jobs 1 && bench/stability/classify.py bench/stability/contacts.yaml
-# About 25 minutes on one core. Needs runs/settle_6mm/bed.h5.
+# About 16 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
 name: stability_contacts
 velocities: [1.0, 1.8]
 set:

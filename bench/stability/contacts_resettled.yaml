@@ -7,7 +7,7 @@
 # named as a grid names them.
 #   for k in 1e3 1e5 1e6; do scripts/run bench/stability/resettle_6mm.yaml --out runs/settle_6mm_k$k --set dem.stiffness=$k; done
 #   scripts/study bench/stability/contacts_resettled.yaml --jobs 1 && bench/stability/classify.py bench/stability/contacts_resettled.yaml
-# About 15 minutes on one core. Needs runs/settle_6mm/bed.h5 and runs/settle_6mm_k{1e3,1e5,1e6}/bed.h5.
+# About 21 minutes on one core (2026-12-16, loaded VM; the resettling 11 more). Needs runs/settle_6mm/bed.h5 and runs/settle_6mm_k{1e3,1e5,1e6}/bed.h5.
 name: stability_contacts_resettled
 velocities: [1.0, 1.8]
 set:

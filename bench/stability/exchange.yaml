@@ -7,7 +7,7 @@
 # at once on lagged data). The treatment is no single scene key, so the variants are written
 # out, named as a grid names them (bench/stability/classify.py reads the knobs off the names).
 #   scripts/study bench/stability/exchange.yaml --jobs 1 && bench/stability/classify.py bench/stability/exchange.yaml
-# About 12 minutes on one core. Needs runs/settle_6mm/bed.h5.
+# About 16 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
 name: stability_exchange
 velocities: [1.0, 1.8]
 set:

@@ -3,7 +3,7 @@
 # lift-off (1.0 m/s) and bubbling (1.8 m/s), 0.1 s each from the settled bed (settled at
 # mu = 0.1).
 #   scripts/study bench/stability/friction.yaml --jobs 1 && bench/stability/classify.py bench/stability/friction.yaml
-# About 8 minutes on one core. Needs runs/settle_6mm/bed.h5.
+# About 7 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
 name: stability_friction
 velocities: [1.0, 1.8]
 set:

@@ -5,7 +5,7 @@
 # 0.1 s from the settled bed; the reference is the centre scheme at the scene's 1 cm cells
 # and floor 0.1.
 #   scripts/study bench/stability/porosity_floor.yaml --jobs 1 && bench/stability/classify.py bench/stability/porosity_floor.yaml
-# About 5 minutes on one core. Needs runs/settle_6mm/bed.h5.
+# About 4 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
 name: stability_porosity_floor
 set:
   run.duration: 0.1
