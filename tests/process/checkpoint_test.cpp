@@ -88,7 +88,13 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   // Resumed on two threads per service: the results may not depend on it.
   const Finished r = run_command(run_script() + " " + bed_args(c) + " --resume " + cut + " --threads 2", 300);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("resumed from the " + std::string(c.kill_after)), std::string::npos) << r.output;
+  // From `kill_after` or a later checkpoint: a sleeping bed runs 0.05 s in a few ms, so it
+  // may write more before the kill lands (seen once on a loaded machine: from 0.45 s).
+  const std::size_t from = r.output.find("resumed from the checkpoint at t = ");
+  ASSERT_NE(from, std::string::npos) << r.output;
+  const double resumed_at = std::atof(r.output.c_str() + from + 35);
+  const std::string kill = c.kill_after;
+  EXPECT_GE(resumed_at, std::atof(kill.c_str() + kill.find("t = ") + 4) - 1e-12) << r.output;
   EXPECT_EQ(compare(whole, cut), "");
   if (std::string(c.name) == "fine_gas") {  // the image in parts
     EXPECT_NE(read_file(cut + "/fluid.log").find("in 2 parts"), std::string::npos) << read_file(cut + "/fluid.log");
