@@ -162,10 +162,7 @@ int main(int argc, char** argv) {
       for (const cgc::coupler::Criterion& c : criteria)
         std::cout << (c.refused() ? "refused: " : c.warns() ? "warning: " : "guard: ") << c.line() << "\n";
       for (const cgc::coupler::Criterion& c : criteria)
-        if (c.refused() && !o.guards_warn) {
-          std::cout.flush();
-          cgc::coupler::enforce({c});
-        }
+        if (c.refused() && !o.guards_warn) throw c.refusal();
       return cgc::kExitOk;
     }
     const std::string out = o.out.empty() ? "runs/" + scene.name : o.out;

@@ -21,7 +21,6 @@ namespace {
 std::string num(double v) { return short_text(v); }
 
 Grid grid_of(const Scene& s) { return {s.fluid.cells[0], s.fluid.cells[1], s.fluid.cells[2], s.box_lo, s.box_hi}; }
-Vec3 cell_size(const Scene& s) { return grid_of(s).spacing(); }
 
 /// The fastest superficial inflow of the run [m/s].
 double peak_inflow(const Scene& s) {
@@ -106,6 +105,11 @@ std::string Criterion::line() const {
   return o.str();
 }
 
+InputError Criterion::refusal() const {
+  return InputError(key, quantity + " is " + num(value) + ", above its limit " + num(limit) +
+                             (pass.empty() ? "" : "; passes at " + pass));
+}
+
 GuardInputs estimate_inputs(const Scene& s) {
   GuardInputs in;
   in.interval = s.coupling.interval;
@@ -118,9 +122,9 @@ GuardInputs estimate_inputs(const Scene& s) {
     m_min = m_min == 0.0 ? m : std::min(m_min, m);
     in.max_speed = std::max(in.max_speed, norm(p.velocity));
   }
-  in.bed_height = top - s.box_lo.y;
+  const double height = top - s.box_lo.y;
   const double area = (s.box_hi.x - s.box_lo.x) * (s.box_hi.z - s.box_lo.z);
-  in.packing = in.bed_height > 0.0 ? std::min(1.0, volume / (area * in.bed_height)) : 0.0;
+  in.packing = height > 0.0 ? std::min(1.0, volume / (area * height)) : 0.0;
   if (s.dem.contact_law == "linear_spring_dashpot" && m_min > 0.0) {
     const double k = s.dem.contact_k_n();
     in.contact_time = spring_dashpot::contact_time(k, s.dem.restitution, 0.5 * m_min);
@@ -139,7 +143,6 @@ GuardInputs run_inputs(const Scene& s, const DemStep& step, const DemState& p, d
   in.step_source = "the DEM's answer";
   in.interval = interval;
   in.packing = p.bulk_packing_fraction;
-  in.bed_height = p.bed_height;
   return in;
 }
 
@@ -191,7 +194,7 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
   }
 
   if (gas) {
-    const Vec3 h = cell_size(s);
+    const Vec3 h = grid_of(s).spacing();
     const double h_min = std::min({h.x, h.y, h.z});
     const double nu = s.gas.viscosity / s.gas.density;
     const double visc = 2.0 * nu * (1.0 / (h.x * h.x) + 1.0 / (h.y * h.y) + 1.0 / (h.z * h.z));
@@ -277,9 +280,7 @@ void enforce(const std::vector<Criterion>& criteria) {
       log::info("guard: ", c.line());
     }
   }
-  if (refused)
-    throw InputError(refused->key, refused->quantity + " is " + num(refused->value) + ", above its limit " +
-                                       num(refused->limit) + (refused->pass.empty() ? "" : "; passes at " + refused->pass));
+  if (refused) throw refused->refusal();
 }
 
 int start_level(const Scene& s, GuardInputs in) {
@@ -292,8 +293,8 @@ int start_level(const Scene& s, GuardInputs in) {
   return kIntervalLevels;
 }
 
-RunWatch::RunWatch(const Scene& scene) : scene_(scene) {
-  const Vec3 h = cell_size(scene);
+RunWatch::RunWatch(const Scene& scene) : scene_(scene), grid_(grid_of(scene)) {
+  const Vec3 h = grid_.spacing();
   h_min_ = std::min({h.x, h.y, h.z});
 }
 
@@ -351,8 +352,8 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
   }
   const GasState& gas = state.gas;
   if (!gas.velocity.empty()) {
-    const Vec3 h = cell_size(scene_);
-    const Grid grid = grid_of(scene_);
+    const Vec3 h = grid_.spacing();
+    const Grid& grid = grid_;
     for (std::size_t c = 0; c < gas.velocity.size(); ++c) {
       const Vec3& u = gas.velocity[c];
       const double pr = gas.pressure[c];
@@ -383,7 +384,7 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
 
 void IntervalControl::update(IntervalState& s, const Watched& w, Tick tick, Tick ticks_max, double dt) {
   const double worst = std::max(w.gas_cfl, w.travel);
-  const Tick n = ticks_max >> s.level;
+  const Tick n = s.ticks(ticks_max);
   if (worst > kHigh && s.level < kIntervalLevels) {
     ++s.level;
     ++s.halvings;

@@ -17,6 +17,8 @@
 #include "app/scene.hpp"
 #include "app/services.hpp"
 #include "app/state.hpp"
+#include "core/error.hpp"
+#include "core/grid.hpp"
 #include "core/ticks.hpp"
 
 namespace cgc::coupler {
@@ -41,6 +43,8 @@ struct Criterion {
   bool refused() const { return limit > 0.0 && value > limit; }
   /// "name = value (warn above w, limit l): basis" and, when it warns, what passes.
   std::string line() const;
+  /// The InputError of a refused criterion (named by `key`).
+  InputError refusal() const;
 };
 
 /// What the criteria need besides the scene: the DEM's step and the bed.
@@ -51,7 +55,6 @@ struct GuardInputs {
   std::string step_source;    ///< "the DEM" or how it was estimated
   double interval = 0.0;      ///< the coupling interval the run starts with [s]
   double packing = 0.0;       ///< bulk solid fraction of the bed [-]
-  double bed_height = 0.0;    ///< above box.lo [m]
   double max_speed = 0.0;     ///< fastest particle at the start [m/s]
   double floor_hits = -1.0;   ///< cells the porosity floor acted on in the first mapping; < 0: not mapped yet
 };
@@ -101,6 +104,7 @@ class RunWatch {
 
  private:
   const Scene& scene_;
+  Grid grid_;
   double h_min_ = 0.0;
   bool warned_overlap_ = false, warned_cfl_ = false;
 };

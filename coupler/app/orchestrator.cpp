@@ -41,7 +41,7 @@ Orchestrator::Orchestrator(Scene scene, std::string out_dir, std::string endpoin
 
 Orchestrator::~Orchestrator() = default;
 
-double Orchestrator::interval() const { return time_.seconds(time_.ticks_per_coupling >> state_.interval.level); }
+double Orchestrator::interval() const { return time_.seconds(state_.interval.ticks(time_.ticks_per_coupling)); }
 
 void Orchestrator::set_up() {
   // The DEM first: it chooses the step, which is the fluid's unit of time.
@@ -97,7 +97,7 @@ void Orchestrator::set_up() {
     state_.interval.start_level = start_level(scene_, run_inputs(scene_, step, state_.particles, time_.coupling_interval()));
     state_.interval.level = state_.interval.start_level;
     log::info("coupling.interval auto: starting at ", interval(), " s (max ", time_.coupling_interval(),
-              " s, min ", time_.seconds(n >> kIntervalLevels), " s)");
+              " s, min ", time_.seconds(IntervalState::ticks(n, kIntervalLevels)), " s)");
   }
   GuardInputs guard_in = run_inputs(scene_, step, state_.particles, interval());
   if (interphase_) guard_in.floor_hits = static_cast<double>(interphase_->floor_hits());
@@ -148,7 +148,7 @@ void Orchestrator::restore() {
                                          " s, at or past the end of this run: give a longer run.duration to go on");
   load_state(c.state, state_);
   if (state_.interval.level < 0 || state_.interval.level > kIntervalLevels ||
-      c.tick % (n >> state_.interval.level) != 0)
+      c.tick % state_.interval.ticks(n) != 0)
     throw InputError("--resume", "the checkpoint is not at a coupling step (damaged)");
   if (state_.tick != c.tick || state_.particles.position.size() != scene_.particles.size())
     throw InputError("--resume", "the coupler's image does not fit the checkpoint (damaged)");
@@ -239,7 +239,7 @@ int Orchestrator::run() {
         scene_.run.checkpoint_interval > 0.0 ? std::max<Tick>(n, (time_.ticks(scene_.run.checkpoint_interval) + n - 1) / n * n) : 0;
     Tick checkpointed = resume_ ? state_.tick : -1;
     while (state_.tick < end_tick_) {
-      const Tick next = state_.tick + (time_.ticks_per_coupling >> state_.interval.level);
+      const Tick next = state_.tick + state_.interval.ticks(time_.ticks_per_coupling);
       // The spins go to bed.h5: ask for them when this step may be the last.
       scheme_->step(next, next == end_tick_ || may_stop, state_);
       if (const DemState& p = state_.particles; p.partial) {

@@ -269,12 +269,12 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   j["particles"] = p.position.size();
   j["dem_steps"] = s.tick;
   j["dem_time_step"] = time_.dt;
-  j["coupling_interval"] = time_.seconds(time_.ticks_per_coupling >> s.interval.level);
+  j["coupling_interval"] = time_.seconds(s.interval.ticks(time_.ticks_per_coupling));
   if (scene_.coupling.adaptive)
     j["automatic_interval"] = {{"max_interval", time_.coupling_interval()},
-                               {"start", time_.seconds(time_.ticks_per_coupling >> s.interval.start_level)},
-                               {"end", time_.seconds(time_.ticks_per_coupling >> s.interval.level)},
-                               {"shortest", time_.seconds(time_.ticks_per_coupling >> kIntervalLevels)},
+                               {"start", time_.seconds(IntervalState::ticks(time_.ticks_per_coupling, s.interval.start_level))},
+                               {"end", time_.seconds(s.interval.ticks(time_.ticks_per_coupling))},
+                               {"shortest", time_.seconds(IntervalState::ticks(time_.ticks_per_coupling, kIntervalLevels))},
                                {"halvings", s.interval.halvings},
                                {"restores", s.interval.restores}};
   j["coupling_steps"] = s.coupling_steps;

@@ -87,12 +87,12 @@ struct IntervalState {
   int start_level = 0;   ///< chosen at the start; never exceeded
   int calm_steps = 0;    ///< consecutive steps below IntervalControl::kLow
   std::size_t halvings = 0, restores = 0;  ///< changes over the run
-};
 
-struct CouplerState;
-/// The spacing of the bed series' samples for their statistics [s]: the coupling interval,
-/// or with an automatic one (`adaptive`) its mean over the run so far.
-double sample_spacing(const CouplerState& s, const TimeBase& time, bool adaptive);
+  /// Ticks of one coupling step at `level` (of the next step by default), given those of
+  /// the longest interval.
+  static Tick ticks(Tick ticks_max, int level) { return ticks_max >> level; }
+  Tick ticks(Tick ticks_max) const { return ticks(ticks_max, this->level); }
+};
 
 struct CouplerState {
   Tick tick = 0;  ///< simulated time, in ticks of the DEM step
@@ -114,6 +114,8 @@ struct CouplerState {
   IntervalState interval;
 };
 
+/// The spacing of the bed series' samples for their statistics [s]: the coupling interval,
+/// or with an automatic one (`adaptive`) its mean over the run so far.
 inline double sample_spacing(const CouplerState& s, const TimeBase& time, bool adaptive) {
   if (!adaptive || s.coupling_steps == 0) return time.coupling_interval();
   return time.seconds(s.tick) / static_cast<double>(s.coupling_steps);

@@ -199,6 +199,28 @@ std::vector<std::string> stamped_from(std::uint64_t first, std::vector<Envelope>
   return out;
 }
 
+/// A DEM of the test's own at `endpoint`: connected, its Hello (as `program`) sent.
+zmq::socket_t fake_dem(const std::string& endpoint, const char* program) {
+  zmq::socket_t dem(plumbing::context(), zmq::socket_type::dealer);
+  dem.set(zmq::sockopt::routing_id, "dem");
+  dem.set(zmq::sockopt::linger, 2000);
+  dem.set(zmq::sockopt::rcvtimeo, 20000);
+  dem.connect(endpoint);
+  Envelope hello;
+  hello.mutable_hello()->set_role(wire::ROLE_DEM);
+  hello.mutable_hello()->set_program(program);
+  hello.mutable_hello()->add_capabilities("contact:linear_spring_dashpot");
+  dem.send(zmq::buffer(stamped_from(1, {hello})[0]));
+  return dem;
+}
+
+/// True when the coupler's Setup reached `dem` within its receive timeout.
+bool dem_took_setup(zmq::socket_t& dem) {
+  zmq::message_t setup;
+  return dem.recv(setup).has_value();
+}
+
+
 class CouplerAgainstBrokenService : public testing::TestWithParam<BrokenService> {};
 
 // The real coupler (a DEM-only falling particle) and a "dem" of the test's that says a
@@ -215,18 +237,8 @@ TEST_P(CouplerAgainstBrokenService, StopsTheRunNamingWhatWasWrong) {
                               " --set fluid.model=none --set run.connect_timeout=20 --set run.step_timeout=10",
                           60);
   });
-  zmq::socket_t dem(plumbing::context(), zmq::socket_type::dealer);
-  dem.set(zmq::sockopt::routing_id, "dem");
-  dem.set(zmq::sockopt::linger, 2000);
-  dem.set(zmq::sockopt::rcvtimeo, 20000);
-  dem.connect(endpoint);
-  Envelope hello;
-  hello.mutable_hello()->set_role(wire::ROLE_DEM);
-  hello.mutable_hello()->set_program("broken_dem");
-  hello.mutable_hello()->add_capabilities("contact:linear_spring_dashpot");
-  dem.send(zmq::buffer(stamped_from(1, {hello})[0]));
-  zmq::message_t setup;
-  const bool got = dem.recv(setup).has_value();
+  zmq::socket_t dem = fake_dem(endpoint, "broken_dem");
+  const bool got = dem_took_setup(dem);
   if (got)
     for (const std::string& f : b.frames()) dem.send(zmq::buffer(f));
   t.join();
@@ -292,18 +304,8 @@ TEST(HostileInput, AServiceFloodingUnawaitedAnswersStopsTheRun) {
   std::thread f([&] {
     fluid = run_command(std::string(CGC_BINARY_DIR) + "/fluid_service/fluid_service --connect " + endpoint, 60);
   });
-  zmq::socket_t dem(plumbing::context(), zmq::socket_type::dealer);
-  dem.set(zmq::sockopt::routing_id, "dem");
-  dem.set(zmq::sockopt::linger, 2000);
-  dem.set(zmq::sockopt::rcvtimeo, 20000);
-  dem.connect(endpoint);
-  Envelope hello;
-  hello.mutable_hello()->set_role(wire::ROLE_DEM);
-  hello.mutable_hello()->set_program("flooding_dem");
-  hello.mutable_hello()->add_capabilities("contact:linear_spring_dashpot");
-  dem.send(zmq::buffer(stamped_from(1, {hello})[0]));
-  zmq::message_t setup;
-  const bool got = dem.recv(setup).has_value();
+  zmq::socket_t dem = fake_dem(endpoint, "flooding_dem");
+  const bool got = dem_took_setup(dem);
   if (got) {
     const std::vector<Envelope> out(7, state_answer({0.025, 24.5, 0.05, 0.075, 24.5, 0.05}));  // the answer, six more
     for (const std::string& b : stamped_from(2, out)) dem.send(zmq::buffer(b));
