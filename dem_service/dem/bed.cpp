@@ -53,7 +53,12 @@ SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
 BedSummary measure_bed(const Solver& solver) { return measure_bed(solver, solver.diagnostics()); }
 
 BedSummary measure_bed(const Solver& solver, const Diagnostics& d) {
-  return measure_bed(solver.radii(), solver.params().walls, d);
+  std::vector<double> r = solver.radii();
+  if (!solver.removed().empty()) {  // the bed is what is left in the box
+    for (const Removal& g : solver.removed()) r[g.id] = 0.0;
+    std::erase(r, 0.0);
+  }
+  return measure_bed(r, solver.params().walls, d);
 }
 
 BedSummary measure_bed(const std::vector<double>& r, const Walls& box, const Diagnostics& d) {

@@ -53,7 +53,7 @@ struct BedSummary {
   double max_overlap_ratio = 0.0;  ///< largest overlap / diameter (Diagnostics) [-]
 };
 
-/// Measures the bed in `solver`'s box.
+/// Measures the bed in `solver`'s box (the particles present: those removed left it).
 BedSummary measure_bed(const Solver& solver);
 /// The same from diagnostics already taken of `solver` (saves computing them twice).
 BedSummary measure_bed(const Solver& solver, const Diagnostics& diagnostics);

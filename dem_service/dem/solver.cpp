@@ -67,11 +67,12 @@ struct WallSprings {
   Vec3 axis[3];
 };
 
-// a[new] = a[order[new]] for a per-particle array.
+// a[new] = a[order[new]] for a per-particle array; `order` may leave slots out (the
+// particles removed), and `a` then shrinks to its length.
 template <typename T>
 void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int threads) {
-  std::vector<T> out(a.size());
-  const std::size_t n = a.size();
+  const std::size_t n = order.size();
+  std::vector<T> out(n);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::size_t k = 0; k < n; ++k) out[k] = a[order[k]];
   a.swap(out);
@@ -147,6 +148,21 @@ struct SolverState {
   bool drag = false;
   int nt = 1;  // threads of the current call
   std::size_t builds = 0;
+  Tick step_now = 0;  // the step being taken (Solver::steps_done after it)
+
+  // An open domain (Walls::remove_leaving with a face absent): the particles that left,
+  // removed at the rebuild their leaving triggers (see rebuild()). Their ids' slot is kGone.
+  static constexpr std::uint32_t kGone = ~std::uint32_t{0};
+  bool any_open = false;
+  std::vector<Removal> gone;
+  // The open face whose plane the centre `p` has passed, or -1.
+  int left_face(const Vec3& p) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!walls.has_lo[a] && p[a] < box.lo[a]) return 2 * a;
+      if (!walls.has_hi[a] && p[a] > box.hi[a]) return 2 * a + 1;
+    }
+    return -1;
+  }
 
   // Per particle, in memory order (sorted by cell at each rebuild).
   std::vector<std::uint32_t> id;    // particle id of each slot
@@ -197,6 +213,9 @@ struct SolverState {
   std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
 
   double kick_drift();
+  // Records the particles that left through an open face (appending to `gone`, their ids'
+  // slot set to kGone) and returns the slots of those that stay, ascending.
+  std::vector<std::uint32_t> remove_leaving();
   // Checkpoints (Solver::save): every member a later step reads, in one order (image()).
   template <typename IO, typename S>
   static void image(IO& io, S& s);
@@ -269,6 +288,7 @@ class EngineFor final : public LawEngine {
     if (!sleep.enabled) {
       if (steps > 0) ++revision;
       for (Tick k = 0; k < steps; ++k) {
+        ++step_now;
         if (kick_drift() > trigger) rebuild();
         pair_forces(dt);
         sum_forces(dt, true);
@@ -278,6 +298,7 @@ class EngineFor final : public LawEngine {
     wake_on_forces();
     const std::size_t n = x.size();
     for (Tick k = 0; k < steps; ++k) {
+      ++step_now;
       if (n_asleep == n && n > 0) {
         // Nothing moves: every particle is held, the walls are fixed, and only a change of
         // the external forces (checked above, once per call) can wake one.
@@ -323,10 +344,25 @@ class EngineFor final : public LawEngine {
 
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::rebuild() {
-  const std::size_t n = x.size();
-  const CellGrid grid = make_grid(x, 2.0 * r_max + skin, nt);
-  const std::vector<std::uint32_t> order = cell_order(grid, x, nt);
-  std::vector<std::uint32_t> new_slot(n);
+  // The particles that stay (all, unless some left through an open face) sorted by cell:
+  // order[new] = old slot, n_new <= n entries; the per-slot arrays are permuted (and so
+  // compacted) by it, and a leaving particle's pairs are dropped with it.
+  const std::vector<std::uint32_t> kept = any_open ? remove_leaving() : std::vector<std::uint32_t>{};
+  const bool compact = kept.size() != x.size() && any_open;
+  std::vector<std::uint32_t> order;
+  CellGrid grid;
+  if (compact) {
+    std::vector<Vec3> xk(kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k) xk[k] = x[kept[k]];
+    grid = make_grid(xk, 2.0 * r_max + skin, nt);
+    order = cell_order(grid, xk, nt);
+    for (std::uint32_t& o : order) o = kept[o];
+  } else {
+    grid = make_grid(x, 2.0 * r_max + skin, nt);
+    order = cell_order(grid, x, nt);
+  }
+  const std::size_t n_old = x.size(), n = order.size();
+  std::vector<std::uint32_t> new_slot(n_old, kGone);
   for (std::size_t k = 0; k < n; ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
 
   // fc and tc are not permuted when every particle is awake: a rebuild is always followed
@@ -336,6 +372,7 @@ void EngineFor<Law, T>::rebuild() {
   // (oriented from it).
   const bool held = n_asleep > 0;
   auto carried = [&](std::size_t p) {
+    if (new_slot[pairs.first[p]] == kGone || new_slot[pairs.second[p]] == kGone) return false;
     return !(xi[p].x == 0.0 && xi[p].y == 0.0 && xi[p].z == 0.0) ||
            (held && asleep[pairs.first[p]] && asleep[pairs.second[p]]);
   };
@@ -390,6 +427,17 @@ void EngineFor<Law, T>::rebuild() {
       permute(tc, order, nt);
     }
   }
+  if (compact) {
+    // What is not permuted is recomputed before it is read; it only needs the new length.
+    for (auto* a : {&fc, &tc}) a->resize(n);
+    for (auto* a : {&asleep, &live, &wake})
+      if (!a->empty()) a->resize(n);
+    if (sleep.enabled) {
+      quiet.resize(n);
+      for (auto* a : {&fc_rest, &ext_rest, &fw}) a->resize(n);
+      load_limit2.resize(n);
+    }
+  }
   for (std::size_t k = 0; k < n; ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
 
   build_pairs(grid, x, r, skin, nt, pairs);
@@ -418,6 +466,7 @@ void EngineFor<Law, T>::rebuild() {
   }
   x_build = x;
   ++builds;
+  if (compact) ++held_version;
   if (held) {
     // The live list names slots: the passes of this step need it in the new order.
     mark_live();
@@ -622,9 +671,13 @@ double EngineFor<Law, T>::elastic_energy(int threads) const {
 // Solver restored must be built from the same Params and particles.
 template <typename IO, typename S>
 void SolverState::image(IO& io, S& s) {
-  const std::size_t n = s.id.size(), ns = s.sleep.enabled ? n : 0;
+  io.item(s.gone);
+  const std::size_t n_all = s.slot.size();
+  if (s.gone.size() > n_all) throw RunError("the DEM checkpoint removes more particles than there are");
+  const std::size_t n = n_all - s.gone.size(), ns = s.sleep.enabled ? n : 0;
   io.item(s.builds, s.r_max, s.drag);
-  io.sized(n, "particle order", s.id, s.slot);
+  io.sized(n, "particle order", s.id);
+  io.sized(n_all, "particle slots", s.slot);
   io.sized(n, "particle vectors", s.x, s.v, s.w, s.fc, s.tc, s.f_ext, s.x_build, s.vp, s.wp);
   io.sized(n, "particle scalars", s.r, s.m, s.inv_m, s.inv_i);
   io.sized(n, "wall springs", s.xi_wall);
@@ -642,8 +695,8 @@ void SolverState::image(IO& io, S& s) {
 void SolverState::save(ByteWriter& o) const { image(o, *this); }
 
 void SolverState::load(ByteReader& in) {
-  const std::size_t n = id.size();
   image(in, *this);
+  const std::size_t n = id.size();
   held_cached = ~std::uint64_t{0};
   if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
   // Every index the passes follow must stay in range: a damaged image is refused here.
@@ -651,8 +704,12 @@ void SolverState::load(ByteReader& in) {
     for (std::uint32_t k : a)
       if (k >= limit) throw RunError(in.what() + ": an index past its array");
   };
-  below(id, n);
-  below(slot, n);
+  const std::size_t n_all = slot.size();
+  below(id, n_all);
+  for (std::uint32_t k : slot)
+    if (k != kGone && k >= n) throw RunError(in.what() + ": an index past its array");
+  for (const Removal& left : gone)
+    if (left.id >= n_all || slot[left.id] != kGone) throw RunError(in.what() + ": a removed particle still in the box");
   below(pairs.first, n);
   below(pairs.second, n);
   below(pairs.rev_pair, pairs.size());
@@ -675,6 +732,8 @@ double SolverState::kick_drift() {
     vp[i] = v[i] + h * a;
     wp[i] = w[i] + (h * inv_i[i]) * tc[i];
     const Vec3 d = x[i] - x_build[i];
+    // A particle that left through an open face forces the rebuild that removes it.
+    if (any_open && left_face(x[i]) >= 0) return std::numeric_limits<double>::infinity();
     return dot(d, d);
   };
   double moved2 = 0.0;
@@ -689,6 +748,26 @@ double SolverState::kick_drift() {
       if (!asleep[live_list[k]]) moved2 = std::max(moved2, move(live_list[k]));
   }
   return moved2;
+}
+
+std::vector<std::uint32_t> SolverState::remove_leaving() {
+  const std::size_t n = x.size();
+  std::vector<std::uint32_t> kept;
+  kept.reserve(n);
+  const std::size_t first = gone.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int face = left_face(x[i]);
+    if (face < 0) {
+      kept.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    // A sleeping particle is held at rest inside the box: only an awake one can leave.
+    gone.push_back(Removal{id[i], static_cast<std::uint32_t>(face), step_now, x[i], v[i], w[i], r[i], m[i]});
+    slot[id[i]] = kGone;
+  }
+  std::sort(gone.begin() + static_cast<std::ptrdiff_t>(first), gone.end(),
+            [](const Removal& a, const Removal& b) { return a.id < b.id; });
+  return kept;
 }
 
 // Sleeping (Params::sleep). A particle falls asleep on its own, once it has been
@@ -866,6 +945,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
   s.walls = WallSet::from(params_.walls);
   s.g = params_.gravity;
   s.box = params_.walls;
+  for (bool e : params_.walls.enabled) s.any_open = s.any_open || (params_.walls.remove_leaving && !e);
   s.dt = params_.dt;
   s.skin = params_.skin;
   s.nt = thread_count(params_, n_);
@@ -914,7 +994,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
 }
 
 namespace {
-constexpr const char* kImageTag = "cgcosim dem_core solver, layout 1";
+constexpr const char* kImageTag = "cgcosim dem_core solver, layout 2";
 }
 
 std::string Solver::save() const {
@@ -954,7 +1034,8 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 void Solver::set_external_forces(const std::vector<Vec3>& force) {
   CGC_ASSERT(force.size() == n_, "external force array has the wrong size");
   LawEngine& s = *impl_->engine;
-  for (std::size_t i = 0; i < n_; ++i) s.f_ext[s.slot[i]] = force[i];
+  for (std::size_t i = 0; i < n_; ++i)
+    if (s.slot[i] != SolverState::kGone) s.f_ext[s.slot[i]] = force[i];
 }
 
 void Solver::set_linearised_drag(const std::vector<double>& beta,
@@ -967,10 +1048,11 @@ void Solver::set_linearised_drag(const std::vector<double>& beta,
     return;
   }
   CGC_ASSERT(beta.size() == n_ && gas_velocity.size() == n_, "drag arrays have the wrong size");
-  s.beta.resize(n_);
-  s.u.resize(n_);
+  s.beta.resize(s.x.size());
+  s.u.resize(s.x.size());
   for (std::size_t i = 0; i < n_; ++i) {
     CGC_ASSERT(beta[i] >= 0.0, "drag coefficient beta must be >= 0");
+    if (s.slot[i] == SolverState::kGone) continue;
     s.beta[s.slot[i]] = beta[i];
     s.u[s.slot[i]] = gas_velocity[i];
   }
@@ -981,33 +1063,39 @@ void Solver::advance(Tick steps) {
   CGC_ASSERT(steps >= 0, "advance() takes a number of steps >= 0");
   LawEngine& s = *impl_->engine;
   s.nt = thread_count(params_, n_);
+  s.step_now = steps_;
   s.advance(steps);
   steps_ += steps;
 }
 
 namespace {
-template <typename T>
-std::vector<T> by_id(const std::vector<T>& a, const std::vector<std::uint32_t>& id) {
-  std::vector<T> out(a.size());
-  for (std::size_t k = 0; k < a.size(); ++k) out[id[k]] = a[k];
+// A per-slot array by id; a removed particle gets `as_left` of its Removal.
+template <typename T, typename F>
+std::vector<T> by_id(const SolverState& s, const std::vector<T>& a, F as_left) {
+  std::vector<T> out(s.slot.size());
+  for (std::size_t k = 0; k < a.size(); ++k) out[s.id[k]] = a[k];
+  for (const Removal& g : s.gone) out[g.id] = as_left(g);
   return out;
 }
 }  // namespace
 
+std::size_t Solver::present() const { return impl_->engine->x.size(); }
+const std::vector<Removal>& Solver::removed() const { return impl_->engine->gone; }
+
 std::vector<Vec3> Solver::positions() const {
-  return by_id(impl_->engine->x, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->x, [](const Removal& g) { return g.position; });
 }
 std::vector<Vec3> Solver::velocities() const {
-  return by_id(impl_->engine->v, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->v, [](const Removal& g) { return g.velocity; });
 }
 std::vector<Vec3> Solver::angular_velocities() const {
-  return by_id(impl_->engine->w, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->w, [](const Removal& g) { return g.angular_velocity; });
 }
 std::vector<double> Solver::radii() const {
-  return by_id(impl_->engine->r, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->r, [](const Removal& g) { return g.radius; });
 }
 std::vector<double> Solver::masses() const {
-  return by_id(impl_->engine->m, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->m, [](const Removal& g) { return g.mass; });
 }
 std::size_t Solver::neighbour_builds() const {
   return impl_->engine->builds;
@@ -1029,7 +1117,7 @@ std::vector<bool> Solver::asleep() const {
 std::uint64_t Solver::revision() const { return impl_->engine->revision; }
 
 std::vector<Vec3> Solver::contact_forces() const {
-  return by_id(impl_->engine->fc, impl_->engine->id);
+  return by_id(*impl_->engine, impl_->engine->fc, [](const Removal&) { return Vec3{}; });
 }
 
 std::vector<Solver::Spring> Solver::springs() const {
@@ -1059,7 +1147,7 @@ std::vector<int> Solver::contact_counts() const {
 Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   const LawEngine& s = *impl_->engine;
   const int nt = thread_count(params_, n_);
-  const std::size_t np = s.pairs.size();
+  const std::size_t np = s.pairs.size(), n = s.x.size();  // the particles present
   auto pair_ratio = [&](std::size_t p) {
     return s.overlap(p) / (s.r[s.pairs.first[p]] + s.r[s.pairs.second[p]]);
   };
@@ -1076,17 +1164,17 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
            0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
   };
   Diagnostics d;
-  d.kinetic_energy = ordered_sum(n_, nt, kinetic);  // a sleeping particle has none
+  d.kinetic_energy = ordered_sum(n, nt, kinetic);  // a sleeping particle has none
   if (with_elastic_energy) d.elastic_energy = s.elastic_energy(nt);
   double worst = 0.0;  // max is order-independent
   if (s.n_asleep == 0) {
     const double contacts = ordered_sum(np, nt, [&](std::size_t p) { return s.touching(p) ? 1.0 : 0.0; });
-    d.mean_contacts = n_ > 0 ? 2.0 * contacts / static_cast<double>(n_) : 0.0;
+    d.mean_contacts = n > 0 ? 2.0 * contacts / static_cast<double>(n) : 0.0;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
     for (std::size_t p = 0; p < np; ++p)
       if (s.touching(p)) worst = std::max(worst, pair_ratio(p));
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
-    for (std::size_t i = 0; i < n_; ++i) worst = std::max(worst, wall_ratio(i));
+    for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, wall_ratio(i));
   } else {
     // Held pairs and walls from the cache; the rest from the live particles (every pair
     // with an awake member is in the row of a live particle).
@@ -1098,7 +1186,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
           ++count;
           held = std::max(held, pair_ratio(p));
         }
-      for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t i = 0; i < n; ++i)
         if (s.asleep[i]) held = std::max(held, wall_ratio(i));
       s.held_contacts = count;
       s.held_worst = held;
@@ -1107,7 +1195,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     std::size_t contacts = s.held_contacts;
     worst = s.held_worst;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst) reduction(+ : contacts)
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (!s.live[i]) continue;
       if (!s.asleep[i]) worst = std::max(worst, wall_ratio(i));
       for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
@@ -1116,7 +1204,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
           worst = std::max(worst, pair_ratio(p));
         }
     }
-    d.mean_contacts = n_ > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n_) : 0.0;
+    d.mean_contacts = n > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n) : 0.0;
   }
   d.max_overlap_ratio = worst;
   d.bed_height = surface_height(s.x, s.r, s.box, 2.0 * s.r_max);

@@ -45,6 +45,21 @@ struct ContactParams {
 struct Walls {
   Vec3 lo, hi;  ///< box corners [m]
   bool enabled[6] = {true, true, true, true, true, true};  ///< x-, x+, y-, y+, z-, z+
+  /// An open domain: a particle whose centre passes the plane of an absent face (enabled
+  /// false) has left the box and is removed from the run (Solver::removed). false: the
+  /// planes of absent faces mean nothing (particles in free space).
+  bool remove_leaving = false;
+};
+
+/// A particle that left through an open face (Walls::remove_leaving): its state as it
+/// left, at the end of the step in which its centre passed the plane.
+struct Removal {
+  std::uint32_t id = 0;   ///< particle id
+  std::uint32_t face = 0; ///< the face it left by: 0..5 = x-, x+, y-, y+, z-, z+
+  Tick step = 0;          ///< the DEM step it left in (Solver::steps_done after it)
+  Vec3 position, velocity, angular_velocity;  ///< [m], [m/s], [rad/s]
+  double radius = 0.0;    ///< [m]
+  double mass = 0.0;      ///< [kg]
 };
 
 /// Sleeping particles (run.skip.sleep*; solver.cpp, "Sleeping"): a particle that has stayed
@@ -183,14 +198,22 @@ class Solver {
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  /// Number of particles.
+  /// Number of particles, ids 0..size()-1 (those removed included).
   std::size_t size() const { return n_; }
+  /// Particles still in the box (size() less those removed).
+  std::size_t present() const;
+  /// The particles that left through an open face (Walls::remove_leaving), in the order
+  /// they left (by id within a step). A removed particle takes no further part: it is
+  /// not integrated, touches nothing and feels no force; the by-id accessors below give
+  /// its state as it left (contact force zero), and the diagnostics leave it out.
+  const std::vector<Removal>& removed() const;
   /// The parameters as given (dt and skin as used).
   const Params& params() const { return params_; }
   /// DEM steps advanced since construction.
   Tick steps_done() const { return steps_; }
 
-  /// External force on each particle (by id) [N], held constant until the next call.
+  /// External force on each particle (by id) [N], held constant until the next call (a
+  /// removed particle's is ignored).
   void set_external_forces(const std::vector<Vec3>& force);
 
   /// Linearised drag: from now on particle i also feels beta_i (u_i - v_i), re-evaluated

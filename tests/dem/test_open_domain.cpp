@@ -1,0 +1,192 @@
+// An open domain (Walls::remove_leaving): a particle whose centre passes the plane of an
+// absent face is removed in the step it crosses, at the ballistic position (velocity Verlet
+// is exact under constant acceleration), and takes no further part; the particles that
+// stay carry on as if it had never been there; the count, the mass and the diagnostics
+// leave it out; a checkpoint across a removal resumes bit for bit; and the thread count
+// changes nothing.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/lattice.hpp"
+#include "dem/bed.hpp"
+#include "dem/solver.hpp"
+#include "dem_test_util.hpp"
+
+namespace cgc::dem {
+namespace {
+
+using test::kG;
+using test::particle;
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+// A 5 x 0.2 x 5 cm box with walls on every face but the top, open and removing.
+Params open_top() {
+  Params p;
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {0.05, 0.2, 0.05};
+  p.walls.enabled[3] = false;
+  p.walls.remove_leaving = true;
+  p.dt = 1e-5;
+  return p;
+}
+
+// The first step n whose ballistic height y0 + v0 t - g t^2 / 2 (t = n dt) exceeds `top`,
+// counted independently of the solver.
+Tick crossing_step(double y0, double v0, double dt, double top) {
+  for (Tick n = 1;; ++n) {
+    const double t = static_cast<double>(n) * dt;
+    if (y0 + v0 * t - 0.5 * kG * t * t > top) return n;
+  }
+}
+
+TEST(OpenDomain, AParticleLeavesInTheStepItCrossesAtItsBallisticPosition) {
+  const Params p = open_top();
+  const double y0 = 0.1, v0 = 3.0;  // reaches 0.1 + 9 / 19.62 = 0.559 m: leaves at 0.2
+  Solver s(p, {particle({0.025, y0, 0.025}, {0, v0, 0}), particle({0.01, 0.05, 0.01}, {0, 0.5, 0})});
+  const Tick n = crossing_step(y0, v0, p.dt, p.walls.hi.y);
+  s.advance(n - 1);
+  EXPECT_TRUE(s.removed().empty()) << "still below the plane after step " << n - 1;
+  EXPECT_EQ(s.present(), 2u);
+  s.advance(1);
+  ASSERT_EQ(s.removed().size(), 1u);
+  const Removal& g = s.removed()[0];
+  EXPECT_EQ(g.id, 0u);
+  EXPECT_EQ(g.face, 3u);
+  EXPECT_EQ(g.step, n);
+  const double t = static_cast<double>(n) * p.dt;
+  // Velocity Verlet is exact for constant acceleration: only rounding separates them.
+  EXPECT_NEAR(g.position.y, y0 + v0 * t - 0.5 * kG * t * t, 1e-12);
+  EXPECT_GT(g.position.y, p.walls.hi.y);
+  EXPECT_DOUBLE_EQ(g.mass, test::sphere_mass(test::kRadius));
+  EXPECT_EQ(s.present(), 1u);
+  EXPECT_EQ(s.size(), 2u);
+  // It is held as it left, and the by-id accessors say so; the other particle flies on.
+  s.advance(500);
+  EXPECT_EQ(s.positions()[0].y, g.position.y);
+  EXPECT_EQ(s.velocities()[0].y, g.velocity.y);
+  EXPECT_EQ(s.contact_forces()[0].y, 0.0);
+  EXPECT_EQ(s.removed().size(), 1u);
+  // Only the particle present has kinetic energy: (1/2) m v^2 of the second one.
+  const double v1 = s.velocities()[1].y;
+  EXPECT_NEAR(s.diagnostics().kinetic_energy, 0.5 * test::sphere_mass(test::kRadius) * v1 * v1, 1e-15);
+  EXPECT_EQ(measure_bed(s).particles, 1u);
+}
+
+TEST(OpenDomain, AClosedOrNonRemovingFaceKeepsTheParticle) {
+  Params lid = open_top();
+  lid.walls.enabled[3] = true;  // the lid bounces it back
+  Params free = open_top();
+  free.walls.remove_leaving = false;  // the plane means nothing: it flies on
+  for (const Params& p : {lid, free}) {
+    Solver s(p, {particle({0.025, 0.1, 0.025}, {0, 3.0, 0})});
+    s.advance(20000);  // 0.2 s: past the crossing at about 0.04 s
+    EXPECT_TRUE(s.removed().empty());
+    EXPECT_EQ(s.present(), 1u);
+    if (p.walls.enabled[3]) EXPECT_LT(s.positions()[0].y, p.walls.hi.y);
+    else EXPECT_GT(s.positions()[0].y, p.walls.hi.y);
+  }
+}
+
+// Grains poured into the open-top box with random upward velocities, some fast enough to
+// leave: a bed with contacts, sleeping or not, losing particles while it collides.
+std::vector<Particle> spray(std::size_t count) {
+  LatticeSpec lattice;
+  lattice.hi = {0.05, 0.1, 0.05};
+  lattice.spacing = 6.3e-3;
+  lattice.jitter = 1e-4;
+  lattice.seed = 11;
+  lattice.count = count;
+  lattice.fill = LatticeFill::kBottomUp;
+  std::vector<Particle> out;
+  test::Lcg rng{7};
+  for (const Vec3& x : lattice_positions(lattice)) {
+    // The upper layers thrown up at 1 to 3 m/s: above 1.83 m/s a grain from 3 cm reaches the
+    // 0.2 m top (v^2 = 2 g 0.17 m), unless a collision slows it.
+    const double up = 2.0 + 2.0 * rng.next();
+    out.push_back(particle(x, {0.2 * rng.next(), x.y < 0.02 ? 0.0 : up, 0.2 * rng.next()}));
+  }
+  return out;
+}
+
+TEST(OpenDomain, TheParticlesLeftCarryOnAndTheMassOutAddsUp) {
+  Params p = open_top();
+  p.dt = default_time_step(p, spray(1));
+  const std::vector<Particle> grains = spray(300);
+  Solver s(p, grains);
+  s.advance(static_cast<Tick>(0.6 / p.dt));
+  ASSERT_GT(s.removed().size(), 5u) << "the spray must lose some grains";
+  ASSERT_LT(s.removed().size(), 290u);
+  EXPECT_EQ(s.present() + s.removed().size(), s.size());
+  double out = 0.0;
+  Tick last = 0;
+  for (const Removal& g : s.removed()) {
+    out += g.mass;
+    EXPECT_GT(g.position.y, p.walls.hi.y);
+    EXPECT_EQ(g.face, 3u);
+    EXPECT_GE(g.step, last);
+    last = g.step;
+  }
+  double present = 0.0;
+  for (double m : s.masses()) present += m;
+  EXPECT_NEAR(out, present - s.present() * test::sphere_mass(test::kRadius), 1e-15);
+  // Everyone present is in the box: below the open top, above the floor.
+  std::vector<bool> gone(s.size(), false);
+  for (const Removal& g : s.removed()) gone[g.id] = true;
+  const std::vector<Vec3> x = s.positions();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!gone[i]) {
+      EXPECT_LE(x[i].y, p.walls.hi.y) << i;
+      EXPECT_GT(x[i].y, 0.0) << i;
+    }
+  const Diagnostics d = s.diagnostics();
+  EXPECT_TRUE(std::isfinite(d.kinetic_energy));
+  EXPECT_LT(d.max_overlap_ratio, 0.05);
+}
+
+TEST(OpenDomain, RemovalIsIndependentOfThreadsAndResumesBitForBit) {
+  for (bool sleeping : {false, true}) {
+    Params p = open_top();
+    p.dt = default_time_step(p, spray(1));
+    p.sleep.enabled = sleeping;
+    const std::vector<Particle> grains = spray(300);
+    const Tick half = static_cast<Tick>(0.08 / p.dt), rest = static_cast<Tick>(0.22 / p.dt);
+    auto run = [&](int threads) {
+      Params q = p;
+      q.threads = threads;
+      Solver s(q, grains);
+      s.advance(half + rest);
+      return s;
+    };
+    const Solver one = run(1), two = run(2);
+    ASSERT_GT(one.removed().size(), 5u);
+    EXPECT_TRUE(same_bits(one.positions(), two.positions())) << "sleeping " << sleeping;
+    EXPECT_TRUE(same_bits(one.velocities(), two.velocities())) << "sleeping " << sleeping;
+    EXPECT_EQ(one.removed().size(), two.removed().size());
+
+    // Saved part-way (some removed already, more to come), restored into a fresh solver.
+    Solver first(p, grains);
+    first.advance(half);
+    const std::size_t removed_at_save = first.removed().size();
+    ASSERT_GT(removed_at_save, 0u) << "the save must follow a removal";
+    Solver resumed(p, grains);
+    resumed.restore(first.save());
+    resumed.advance(rest);
+    EXPECT_GT(one.removed().size(), removed_at_save) << "particles must leave after the save too";
+    EXPECT_TRUE(same_bits(one.positions(), resumed.positions())) << "sleeping " << sleeping;
+    EXPECT_TRUE(same_bits(one.velocities(), resumed.velocities())) << "sleeping " << sleeping;
+    ASSERT_EQ(one.removed().size(), resumed.removed().size());
+    for (std::size_t k = 0; k < one.removed().size(); ++k) {
+      EXPECT_EQ(one.removed()[k].id, resumed.removed()[k].id);
+      EXPECT_EQ(one.removed()[k].step, resumed.removed()[k].step);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cgc::dem
