@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -24,7 +25,7 @@ std::vector<std::string> DemService::capabilities() const {
   std::vector<std::string> out;
   for (const std::string& name : dem::contact_laws().names()) out.push_back("contact:" + name);
   // What a scene may ask of this engine beyond its laws (docs/PROTOCOL.md, Hello).
-  for (const char* c : {"engine:native", "sleep", "linearised_drag"}) out.push_back(c);
+  for (const char* c : {"engine:native", "sleep", "linearised_drag", "open_faces"}) out.push_back(c);
   return out;
 }
 
@@ -69,6 +70,7 @@ std::string DemService::checkpoint() const {
   ByteWriter o;
   o.put(solver_->save());
   o.put(sent_revision_);
+  o.put(sent_removed_);
   for (const auto* a : {&position_, &velocity_, &held_.force, &held_.gas_velocity}) o.put(*a);
   o.put(radius_);
   o.put(held_.beta);
@@ -81,6 +83,8 @@ void DemService::restore(std::string_view image, plumbing::Reply& answer) {
   in.get(solver);
   solver_->restore(solver);
   in.get(sent_revision_);
+  in.get(sent_removed_);
+  if (sent_removed_ > solver_->removed().size()) throw RunError("the dem_service checkpoint reports removals the solver has not made");
   const std::size_t n = solver_->size();
   for (auto* a : {&position_, &velocity_}) in.get(*a, n, "particles");
   in.get(held_.force);
@@ -152,7 +156,19 @@ bool DemService::take_changes(bool none) {
   return true;
 }
 
-void DemService::fill_bulk(wire::State& st) const {
+void DemService::fill_bulk(wire::State& st) {
+  const std::vector<dem::Removal>& gone = solver_->removed();
+  if (sent_removed_ < gone.size()) {
+    std::vector<std::uint32_t> ids;
+    for (std::size_t k = sent_removed_; k < gone.size(); ++k) ids.push_back(gone[k].id);
+    std::sort(ids.begin(), ids.end());
+    st.mutable_removed()->Add(ids.begin(), ids.end());
+    sent_removed_ = gone.size();
+  }
+  double mass = 0.0;
+  for (const dem::Removal& g : gone) mass += g.mass;
+  st.set_removed_total(static_cast<std::int64_t>(gone.size()));
+  st.set_removed_mass(mass);
   const dem::Diagnostics diag = solver_->diagnostics(/*with_elastic_energy=*/false);  // not sent
   st.set_kinetic_energy(diag.kinetic_energy);
   st.set_max_overlap_ratio(diag.max_overlap_ratio);

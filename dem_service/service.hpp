@@ -14,12 +14,12 @@ class DemService final : public plumbing::ServiceHandler {
   cgcosim::wire::Role role() const override { return cgcosim::wire::ROLE_DEM; }
   std::string program() const override;
   /// The contact laws of dem_core, as "contact:NAME", and "engine:native", "sleep",
-  /// "linearised_drag".
+  /// "linearised_drag", "open_faces".
   std::vector<std::string> capabilities() const override;
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
   void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
-  std::string checkpoint_format() const override { return "dem_service 1"; }
+  std::string checkpoint_format() const override { return "dem_service 2"; }
   /// The solver's image (dem::Solver::save) and what this adapter keeps between messages:
   /// the particles as the coupler knows them (for partial answers) and the last forces.
   std::string checkpoint() const override;
@@ -38,8 +38,9 @@ class DemService final : public plumbing::ServiceHandler {
   /// Fills changed_* (and brings position_/velocity_ up to date) unless more than a quarter
   /// changed (false: send all); `none`: the solver says nothing changed.
   bool take_changes(bool none);
-  /// The bulk figures of State.
-  void fill_bulk(cgcosim::wire::State& state) const;
+  /// The bulk figures of State, and the particles removed since the last one.
+  void fill_bulk(cgcosim::wire::State& state);
+  std::size_t sent_removed_ = 0;  ///< entries of solver_->removed() already reported
   std::vector<double> radius_;
   /// The last forces by particle id (a partial Forces updates some of them).
   HeldForces held_;

@@ -29,6 +29,7 @@ SetupRequest read_setup(const wire::DemSetup& d) {
   p.walls.hi = plumbing::from_wire(d.box_hi());
   if (d.walls_size() != 6) throw RunError("DemSetup.walls must have 6 entries");
   for (int f = 0; f < 6; ++f) p.walls.enabled[f] = d.walls(f);
+  p.walls.remove_leaving = true;  // the box is the domain: a face without a wall is open
   p.skin = d.skin();
   p.rotation = !d.frozen_rotation();
   p.threads = d.threads();

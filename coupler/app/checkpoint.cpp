@@ -21,6 +21,7 @@ void dem_image(IO& io, D& p) {
           p.compute_seconds, p.steps_done, p.partial, p.changed);
   io.sized(p.changed.size(), "changed particles", p.changed_from_position, p.changed_from_velocity);
   io.item(p.sleep);
+  io.item(p.removed, p.newly_removed, p.removed_total, p.removed_mass);
 }
 
 template <typename IO, typename G>
@@ -98,8 +99,13 @@ void load_state(std::string_view image, CouplerState& s) {
   ByteReader in(image, "the coupler's checkpoint");
   state_image(in, s);
   in.finish();
+  const std::size_t n = s.particles.position.size();
   for (std::uint32_t i : s.particles.changed)
-    if (i >= s.particles.position.size()) throw RunError(in.what() + ": a changed particle past the particles");
+    if (i >= n) throw RunError(in.what() + ": a changed particle past the particles");
+  for (std::uint32_t i : s.particles.newly_removed)
+    if (i >= s.particles.removed.size()) throw RunError(in.what() + ": a removed particle past the particles");
+  if (!(s.particles.removed.empty() || s.particles.removed.size() == n))
+    throw RunError(in.what() + ": the removed particles' flags of another length");
 }
 
 void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const CouplerState& state) {

@@ -307,6 +307,7 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
     return o.str();
   };
   const auto check_particle = [&](std::size_t i) {
+    if (!p.removed.empty() && p.removed[i]) return;  // left through an open face, held as it left
     const Vec3& x = p.position[i];
     const Vec3& v = p.velocity[i];
     if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) || !std::isfinite(v.x) ||
@@ -316,13 +317,12 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
         << ") m, velocity (" << v.x << ", " << v.y << ", " << v.z << ") m/s";
       throw RunError(o.str());
     }
-    static const char* faces[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
     for (int k = 0; k < 3; ++k)
       for (int side = 0; side < 2; ++side) {
         const bool out = side == 0 ? x[k] < scene_.box_lo[k] : x[k] > scene_.box_hi[k];
         if (out && scene_.dem.walls[static_cast<std::size_t>(2 * k + side)]) {
           std::ostringstream o;
-          o << "particle " << i << " went through the wall dem.walls." << faces[2 * k + side] << " at " << where()
+          o << "particle " << i << " went through the wall " << kWallKeys[static_cast<std::size_t>(2 * k + side)] << " at " << where()
             << ": its centre is at (" << x.x << ", " << x.y << ", " << x.z << ") m, moving at " << norm(v)
             << " m/s (a contact too soft for the impact: raise dem.stiffness or lower the DEM step)";
           throw RunError(o.str());

@@ -18,7 +18,7 @@ double since(Clock::time_point t0) {
 }
 
 coupling::ParticleSet particle_set(const CouplerState& s) {
-  return {s.particles.position, s.particles.velocity, s.particles.radius, s.fine_diameter};
+  return {s.particles.position, s.particles.velocity, s.particles.radius, s.fine_diameter, s.particles.removed};
 }
 
 }  // namespace
@@ -49,7 +49,9 @@ void Interphase::map_porosity(CouplerState& state) {
     ++state.skipped.mappings;
     reused_floor_hits_ += cells_->floor_hits;  // the floor still acts on the reused porosity
   } else {
-    if (cells_ != nullptr && p.partial) {  // only the particles that moved
+    // Only the particles that moved; a particle removed is mapped out by a whole mapping
+    // (which also recounts the particle volume the residual is measured against).
+    if (cells_ != nullptr && p.partial && p.newly_removed.empty()) {
       cells_ = &mapper_->update(ps, p.changed, p.changed_from_position, p.changed_from_velocity);
       ++state.skipped.partial_mappings;
       state.skipped.particles_not_remapped += p.position.size() - p.changed.size();

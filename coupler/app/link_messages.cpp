@@ -2,6 +2,7 @@
 
 #include "app/guards.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -107,6 +108,23 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
   into.bulk_packing_fraction = s.bulk_packing_fraction();
   into.partial = s.partial();
   into.changed.clear();
+  // Particles that left through an open face (before the positions: a partial answer
+  // returns early).
+  into.newly_removed.assign(s.removed().begin(), s.removed().end());
+  if (!into.newly_removed.empty()) into.removed.resize(n, 0);
+  for (std::size_t k = 0; k < into.newly_removed.size(); ++k) {
+    const std::uint32_t i = into.newly_removed[k];
+    if (i >= n || (k > 0 && i <= into.newly_removed[k - 1]) || into.removed[i])
+      throw RunError("State.removed from " + who + " must hold ascending ids below " + std::to_string(n) +
+                     " of particles not removed before");
+    into.removed[i] = 1;
+  }
+  into.removed_total = s.removed_total();
+  into.removed_mass = s.removed_mass();
+  const long long count = static_cast<long long>(std::count(into.removed.begin(), into.removed.end(), 1));
+  if (into.removed_total != count || !(into.removed_mass >= 0.0))
+    throw RunError("State.removed_total from " + who + " is " + std::to_string(into.removed_total) + ", but it has reported " +
+                   std::to_string(count) + " particles removed");
   if (into.partial) {
     if (with_radii || into.position.size() != n)
       throw RunError("State.partial from " + who + " before any full State");

@@ -416,6 +416,7 @@ void Links::handshake(const Scene& scene, double connect_timeout) {
   };
   needs(scene.run.skip.sleep, "sleep", "run.skip.sleep");
   needs(scene.coupling.linearised_drag, "linearised_drag", "coupling.linearised_drag");
+  for (std::size_t f = 0; f < 6; ++f) needs(!scene.dem.walls[f], "open_faces", kWallKeys[f]);
   if (m.fluid.needed) require(m.fluid, "model:", scene.fluid.model, "fluid.model");
 }
 

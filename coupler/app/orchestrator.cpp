@@ -74,6 +74,7 @@ void Orchestrator::set_up() {
     state_.total_mass += state_.density[i] * state_.volume[i];
     d_max = std::max(d_max, 2.0 * r);
   }
+  state_.take_removals();  // particles set up outside an open face
   if (scene_.dem.kappa_scaled_contacts)
     log::info("coarse-grain contacts scaled by kappa = ", scene_.dem.kappa, ": k_n = ", scene_.dem.contact_k_n(),
               " N/m");
@@ -155,8 +156,10 @@ void Orchestrator::restore() {
   if (interphase_) interphase_->restore(c.interphase);
   // Each service continues from its image; its answer must be the state the coupler holds.
   DemState dem;
+  dem.removed = state_.particles.removed;  // those it removed before: its answer reports only new ones
   links_->dem().restore(c.tick, c.dem, dem);
-  if (!same_bits(dem.position, state_.particles.position) || !same_bits(dem.velocity, state_.particles.velocity))
+  if (!same_bits(dem.position, state_.particles.position) || !same_bits(dem.velocity, state_.particles.velocity) ||
+      dem.removed_total != state_.particles.removed_total || !dem.newly_removed.empty())
     throw ServiceFailure("dem_service restored particles other than those of the checkpoint");
   if (interphase_) {
     GasState gas;
@@ -242,6 +245,12 @@ int Orchestrator::run() {
       const Tick next = state_.tick + state_.interval.ticks(time_.ticks_per_coupling);
       // The spins go to bed.h5: ask for them when this step may be the last.
       scheme_->step(next, next == end_tick_ || may_stop, state_);
+      if (const DemState& p = state_.particles; !p.newly_removed.empty()) {
+        if (p.removed_total == static_cast<long long>(p.newly_removed.size()))
+          log::info("particles leave the domain through an open face: the first ", p.newly_removed.size(), " by t = ",
+                    time_.seconds(next), " s (removed and counted: particles_removed, mass_removed in run.h5)");
+        state_.take_removals();
+      }
       if (const DemState& p = state_.particles; p.partial) {
         ++state_.skipped.partial_states;
         state_.skipped.particles_not_sent += p.position.size() - p.changed.size();

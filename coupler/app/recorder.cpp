@@ -127,8 +127,20 @@ void Recorder::set_time(const TimeBase& time, Tick end_tick) {
   run_->set_attribute("coupling_interval", time.coupling_interval());
 }
 
+namespace {
+// The entries of `a` (by particle id) of the particles still in the box.
+template <typename T>
+std::vector<T> present(const std::vector<T>& a, const std::vector<std::uint8_t>& removed) {
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!removed[i]) out.push_back(a[i]);
+  return out;
+}
+}  // namespace
+
 double Recorder::rms_speed(const CouplerState& s) {
-  return coupling::rms_speed(s.particles.kinetic_energy, s.total_mass);
+  return coupling::rms_speed(s.particles.kinetic_energy, s.present_mass());
 }
 
 void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
@@ -140,6 +152,10 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
   run_->append("mean_contacts", p.mean_contacts);
   run_->append("bed_height", p.bed_height);
   run_->append("bulk_packing_fraction", p.bulk_packing_fraction);
+  if (scene_.open_domain()) {
+    run_->append("particles_removed", static_cast<double>(p.removed_total));
+    run_->append("mass_removed", p.removed_mass);
+  }
   if (scene_.needs_fluid()) {
     run_->append("pressure_iterations", static_cast<double>(s.gas.iterations));
     const double g = coupling::probe_pressure_gradient(
@@ -178,7 +194,18 @@ void Recorder::write_frame(CouplerState& s) {
                        64.0 * sizeof(double) * static_cast<double>(s.coupling_steps + 1 - rows_at_last_frame_);
   check_space(out_dir_ + "/run.h5", 2.0 * frame + 65536.0);
   rows_at_last_frame_ = s.coupling_steps + 1;
-  const plumbing::FrameParticles p{s.particles.position, s.particles.velocity, s.particles.radius};
+  // A frame shows the particles in the box: those removed (an open domain) are left out.
+  const std::vector<std::uint8_t>& gone = s.particles.removed;
+  std::vector<Vec3> x, v;
+  std::vector<double> r;
+  if (!gone.empty()) {
+    x = present(s.particles.position, gone);
+    v = present(s.particles.velocity, gone);
+    r = present(s.particles.radius, gone);
+  }
+  const plumbing::FrameParticles p = gone.empty()
+                                         ? plumbing::FrameParticles{s.particles.position, s.particles.velocity, s.particles.radius}
+                                         : plumbing::FrameParticles{x, v, r};
   const plumbing::FrameFields f{grid_.nx,   grid_.ny,       grid_.nz,
                                 s.porosity, s.gas.velocity, s.gas.pressure};
   const double t = time_.seconds(s.tick);
@@ -205,15 +232,24 @@ void Recorder::write_bed(const CouplerState& s) const {
   plumbing::RunFile bed(out_dir_ + "/bed.h5");
   bed.set_attribute("scene", scene_.text);
   bed.set_attribute("time", time_.seconds(s.tick));
+  // The bed left in the box: a particle removed through an open face is not in it.
   const DemState& p = s.particles;
-  const std::uint64_t n = p.position.size();
-  bed.write("/particles/position", &p.position.data()->x, {n, 3});
-  bed.write("/particles/velocity", &p.velocity.data()->x, {n, 3});
-  if (p.angular_velocity.size() == n)
-    bed.write("/particles/angular_velocity", &p.angular_velocity.data()->x, {n, 3});
-  bed.write("/particles/radius", p.radius.data(), {n});
-  bed.write("/particles/fine_diameter", s.fine_diameter.data(), {n});
-  bed.write("/particles/density", s.density.data(), {n});
+  const std::vector<std::uint8_t>& gone = p.removed;
+  auto kept = [&](const auto& a) { return gone.empty() ? a : present(a, gone); };
+  const std::vector<Vec3> x = kept(p.position), v = kept(p.velocity);
+  const std::vector<double> r = kept(p.radius), df = kept(s.fine_diameter), rho = kept(s.density);
+  const std::uint64_t n = x.size();
+  if (n > 0) {
+    bed.write("/particles/position", &x.data()->x, {n, 3});
+    bed.write("/particles/velocity", &v.data()->x, {n, 3});
+    if (p.angular_velocity.size() == p.position.size()) {
+      const std::vector<Vec3> w = kept(p.angular_velocity);
+      bed.write("/particles/angular_velocity", &w.data()->x, {n, 3});
+    }
+    bed.write("/particles/radius", r.data(), {n});
+    bed.write("/particles/fine_diameter", df.data(), {n});
+    bed.write("/particles/density", rho.data(), {n});
+  }
 }
 
 void Recorder::progress(const CouplerState& s, bool final) {
@@ -233,6 +269,10 @@ void Recorder::progress(const CouplerState& s, bool final) {
     std::snprintf(line + used, sizeof line - static_cast<std::size_t>(used), "  awake %.1f%%",
                   100.0 * (1.0 - static_cast<double>(s.particles.sleep.asleep) /
                                      static_cast<double>(s.particles.position.size())));
+  if (scene_.open_domain() && used > 0 && static_cast<std::size_t>(used) < sizeof line) {
+    const std::size_t at = std::strlen(line);
+    std::snprintf(line + at, sizeof line - at, "  removed %lld", s.particles.removed_total);
+  }
   log::info(line);
 }
 
@@ -267,6 +307,10 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   j["wall_seconds"] = wall;
   j["sim_seconds"] = time_.seconds(s.tick);
   j["particles"] = p.position.size();
+  if (scene_.open_domain())
+    j["removed"] = {{"particles", p.removed_total},
+                    {"mass", p.removed_mass},
+                    {"mass_fraction", s.total_mass > 0.0 ? p.removed_mass / s.total_mass : 0.0}};
   j["dem_steps"] = s.tick;
   j["dem_time_step"] = time_.dt;
   j["coupling_interval"] = time_.seconds(s.interval.ticks(time_.ticks_per_coupling));

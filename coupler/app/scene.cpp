@@ -272,9 +272,9 @@ Scene read(SceneReader& r) {
                                      true).value_or(0.0);
   s.dem.time_step_fraction = r.number({"dem.time_step_fraction", 0.05, 0.0, 0.2, true, "",
                                        "automatic DEM step as a fraction of the contact time t_c"});
-  const char* faces[6] = {"dem.walls.x_min", "dem.walls.x_max", "dem.walls.y_min",
-                          "dem.walls.y_max", "dem.walls.z_min", "dem.walls.z_max"};
-  for (int f = 0; f < 6; ++f) s.dem.walls[f] = r.boolean({faces[f], true, "a planar wall on this box face"});
+  for (std::size_t f = 0; f < 6; ++f)
+    s.dem.walls[f] = r.boolean({kWallKeys[f], true, "a planar wall on this box face (false: an open face, "
+                                                    "through which particles leave the domain and are removed)"});
   s.dem.threads = static_cast<int>(r.integer({"dem.threads", 0, 0, 1024, "OpenMP threads of the DEM service (0: its default)"}));
   s.dem.options = r.text_map({"dem.options", "options of a DEM engine with no scene keys of its own, "
                                              "passed to the DEM service as text (docs/PROTOCOL.md)"});

@@ -24,6 +24,10 @@ struct ParticleSpec {
   Vec3 angular_velocity;       ///< [rad/s] (a saved bed's spins; 0 for new particles)
 };
 
+/// The scene keys of the box faces x-, x+, y-, y+, z-, z+ (Scene::Dem::walls).
+inline constexpr std::array<const char*, 6> kWallKeys = {"dem.walls.x_min", "dem.walls.x_max", "dem.walls.y_min",
+                                                         "dem.walls.y_max", "dem.walls.z_min", "dem.walls.z_max"};
+
 /// Gas condition on a pair of side walls.
 enum class WallCondition { kNoSlip, kFreeSlip };
 /// Preconditioner of the `mac` model's pressure solve.
@@ -76,6 +80,8 @@ struct Scene {
     bool rotation = true;            ///< false: no particle spins
     double time_step = 0.0;          ///< 0: the DEM picks time_step_fraction x its contact time
     double time_step_fraction = 0.05;
+    /// A planar wall on each box face (kWallKeys); a face without one is open: a particle
+    /// whose centre passes it leaves the domain and is removed (counted, not an error).
     std::array<bool, 6> walls{true, true, true, true, true, true};
     int threads = 0;
     ModelOptions options;            ///< for a DEM engine's own options
@@ -149,6 +155,12 @@ struct Scene {
   } output;
 
   bool needs_fluid() const { return fluid.model != "none"; }
+  /// A box face without a wall: particles may leave the domain (and are removed).
+  bool open_domain() const {
+    for (bool w : dem.walls)
+      if (!w) return true;
+    return false;
+  }
 };
 
 /// The most coupling steps a scene may ask for (run.duration / coupling.interval): time

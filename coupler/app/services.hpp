@@ -35,6 +35,13 @@ struct DemState {
   std::vector<Vec3> changed_from_position, changed_from_velocity;
   /// Nothing moved since the previous answer.
   bool unchanged() const { return partial && changed.empty(); }
+  /// Particles that left the domain through an open face (State.removed): by id, 1 when
+  /// removed (empty while none has); `newly_removed` those of the last answer (ascending);
+  /// the count and mass removed since Setup as the DEM reports them.
+  std::vector<std::uint8_t> removed;
+  std::vector<std::uint32_t> newly_removed;
+  long long removed_total = 0;
+  double removed_mass = 0.0;  ///< [kg]
   /// Sleeping particles (run.skip.sleep), as the DEM counts them since Setup.
   struct Sleep {
     long long asleep = 0;                ///< particles asleep now

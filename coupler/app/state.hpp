@@ -3,6 +3,7 @@
 // a checkpoint of the coupler is this struct (with the services' own state). The parts of
 // the coupler (scheme, coupling, recorder) read and update it; none keeps run state of its
 // own beyond caches rebuilt from it.
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -102,8 +103,14 @@ struct CouplerState {
   std::vector<double> porosity;       ///< last mapped porosity per cell [-]
   std::vector<double> fine_diameter;  ///< d_f by particle [m]
   std::vector<double> density;        ///< by particle [kg/m^3]
-  std::vector<double> volume;         ///< simulated volume by particle [m^3]
-  double total_mass = 0.0;            ///< [kg]
+  std::vector<double> volume;         ///< simulated volume by particle [m^3]; 0 once removed
+  double total_mass = 0.0;            ///< at the start [kg]
+  /// The mass in the box now: total_mass less what left through an open face [kg].
+  double present_mass() const { return std::max(0.0, total_mass - particles.removed_mass); }
+  /// After a DEM answer: the particles it removed take no more volume.
+  void take_removals() {
+    for (std::uint32_t i : particles.newly_removed) volume[i] = 0.0;
+  }
   double initial_bed_height = 0.0;    ///< [m]
   BedSeries series;
   StopState stop;

@@ -37,6 +37,14 @@ ForceModel::ParticleGas ForceModel::particle_gas(const ParticleSet& particles, s
   throw RunError(s.str());
 }
 
+void ForceModel::clear(std::size_t q) {
+  exchange_.particle_beta[q] = 0.0;
+  exchange_.particle_porosity[q] = 1.0;
+  exchange_.particle_gas_velocity[q] = Vec3{};
+  forces_.drag[q] = forces_.pressure[q] = forces_.total[q] = forces_.gas_velocity[q] = Vec3{};
+  forces_.beta[q] = 0.0;
+}
+
 Vec3 ForceModel::store_force(const ParticleSet& particles, std::size_t q, double beta, const Vec3& u, const Vec3& gp) {
   const Vec3 fd = beta * (u - particles.velocities[q]);
   const Vec3 fp = -sphere_volume(particles.radii[q]) * (gp + hydrostatic_);
@@ -97,6 +105,10 @@ const Exchange& ForceModel::exchange(const ParticleSet& particles, const CellFie
     double* buf = sum_.chunk(k);
     const auto [first, last] = sum_.range(k, n);
     for (std::size_t q = first; q < last; ++q) {
+      if (particles.gone(q)) {
+        clear(q);
+        continue;
+      }
       const ParticleGas g = particle_gas(particles, q, eps_cell, u_cell);
       if (g.bad) first_bad = std::max(first_bad, static_cast<std::int64_t>(q));
       const Stencil& s = g.stencil;
@@ -132,6 +144,10 @@ const ParticleForces& ForceModel::refresh(const ParticleSet& particles, std::spa
   check_particles(particles, grid_.lo, grid_.hi, changed);
   CGC_ASSERT(exchange_.particle_beta.size() == particles.size(), "refresh() needs exchange() with the same particles first");
   for (std::uint32_t q : changed) {
+    if (particles.gone(q)) {
+      clear(q);
+      continue;
+    }
     const ParticleGas g = particle_gas(particles, q, cells.porosity.data(), gas.velocity.data());
     if (g.bad) bad_beta(q);
     store_force(particles, q, g.beta, exchange_.particle_gas_velocity[q],
@@ -157,6 +173,10 @@ const ParticleForces& ForceModel::forces(const ParticleSet& particles, const Gas
     Vec3 drag_sum{};
     double scale = 0.0;
     for (std::size_t q = first; q < last; ++q) {
+      if (particles.gone(q)) {
+        clear(q);
+        continue;
+      }
       const Stencil s = interp_.stencil(particles.positions[q]);
       const Vec3 u = Interpolator::at(s, u_cell), gp = Interpolator::at(s, gp_cell);
       const Vec3& v = particles.velocities[q];

@@ -145,6 +145,8 @@ class ForceModel {
   /// Particle q's drag beta (u - v) and pressure force at gas velocity u and pressure
   /// gradient gp, into forces_; returns the drag.
   Vec3 store_force(const ParticleSet& particles, std::size_t q, double beta, const Vec3& u, const Vec3& gp);
+  /// A removed particle (ParticleSet::gone): no exchange, no force.
+  void clear(std::size_t q);
 
   Grid grid_;
   Interpolator interp_;

@@ -258,6 +258,7 @@ const CellFields& Mapper::map(const ParticleSet& particles) {
     const auto [first, last] = sum_.range(k, n);
     double volume = 0.0;
     for (std::size_t q = first; q < last; ++q) {
+      if (particles.gone(q)) continue;
       const Vec3& p = particles.positions[q];
       const Vec3& v = particles.velocities[q];
       const double r = particles.radii[q];
@@ -280,6 +281,7 @@ const CellFields& Mapper::update(const ParticleSet& particles, std::span<const s
   for (std::size_t k = 0; k < changed.size(); ++k) {
     const std::size_t q = changed[k];
     CGC_ASSERT(q < particles.size(), "Mapper::update: a changed index past the particles");
+    CGC_ASSERT(!particles.gone(q), "Mapper::update: a particle removed since the last map() (map again)");
     const double r = particles.radii[q];
     add(from_position[k], r, from_velocity[k], -1.0, buf, scratch_[0]);
     add(particles.positions[q], r, particles.velocities[q], 1.0, buf, scratch_[0]);

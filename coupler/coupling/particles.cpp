@@ -25,6 +25,7 @@ std::string vec_text(const Vec3& v) {
 }
 
 bool particle_ok(const ParticleSet& particles, std::size_t k, const Vec3& lo, const Vec3& hi) {
+  if (particles.gone(k)) return true;
   const double r = particles.radii[k];
   bool ok = inside(particles.positions[k], lo, hi) && finite(particles.velocities[k]) && std::isfinite(r) && r > 0.0;
   if (ok && !particles.fine_diameters.empty()) {
@@ -54,6 +55,7 @@ void check_particles(const ParticleSet& particles, const Vec3& lo, const Vec3& h
   CGC_ASSERT(particles.velocities.size() == n && particles.radii.size() == n &&
                  (particles.fine_diameters.empty() || particles.fine_diameters.size() == n),
              "ParticleSet spans differ in length");
+  CGC_ASSERT(particles.removed.empty() || particles.removed.size() == n, "ParticleSet.removed has the wrong length");
   // Parallel scan for the lowest bad index (an integer min: order-independent).
   std::int64_t first_bad = std::numeric_limits<std::int64_t>::max();
   const auto count = static_cast<std::int64_t>(n);

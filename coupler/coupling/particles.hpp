@@ -17,9 +17,14 @@ struct ParticleSet {
   std::span<const Vec3> velocities;        ///< translational velocities [m/s]
   std::span<const double> radii;           ///< simulated (coarse) radii r = d_c / 2 [m]
   std::span<const double> fine_diameters;  ///< represented fine diameter d_f per particle [m]
+  /// Per particle, non-zero: removed (it left the domain through an open face); it is not
+  /// mapped, feels no gas force and is not checked. Empty: none removed.
+  std::span<const std::uint8_t> removed{};
 
   /// Number of particles N.
   std::size_t size() const { return positions.size(); }
+  /// Particle i left the domain.
+  bool gone(std::size_t i) const { return !removed.empty() && removed[i] != 0; }
 
   /// Coarse-grain identity of particle i: d_c = 2 r_i, d_f = fine_diameters[i] (or d_c).
   CoarseGrain coarse_grain(std::size_t i) const {
@@ -28,7 +33,7 @@ struct ParticleSet {
   }
 };
 
-/// Checks that the spans agree in length and that every particle has a finite centre
+/// Checks that the spans agree in length and that every particle (but those removed) has a finite centre
 /// inside the grid box [lo, hi] (faces included), a finite velocity, a radius > 0 and,
 /// when given, 0 < d_f <= d_c. Throws RunError naming the first offending particle (its
 /// index, position and the box): a particle outside the grid is a broken invariant of the

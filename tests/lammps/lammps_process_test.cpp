@@ -107,6 +107,7 @@ TEST(LammpsEngine, RefusesWhatItCannotRunAndAFailureStopsTheRun) {
   };
   refused("sleep", " --set run.skip.sleep=true", "run.skip.sleep: needs a DEM that offers 'sleep'");
   refused("drag", " --set coupling.linearised_drag=true", "coupling.linearised_drag");
+  refused("open_top", " --set dem.walls.y_max=false", "dem.walls.y_max: needs a DEM that offers 'open_faces'");
   refused("checkpoint", " --set run.checkpoint_interval=0.01", "run.checkpoint_interval");
   refused("sizes", " --set particles.fill.diameter=0.005 --set 'particles.list=[{diameter: 0.006, position: [0.015, 0.08, 0.015]}]'",
           "particles: the lammps engine needs particles of one radius and density");

@@ -60,6 +60,12 @@ const Case kCases[] = {
      " --set run.duration=0.2 --set run.checkpoint_interval=0.04 --set output.frame_interval=0.04"
      " --set coupling.interval=auto --set coupling.max_interval=4e-3 --set gas.inflow_velocity=3.0",
      "checkpoint at t = 0.12"},
+    // An open top (dem.walls.y_max: false) at 8 m/s: grains leave from t = 0.12 s on, before
+    // and after the checkpoint, and the removed set crosses it (DEM, service and coupler).
+    {"open_top",
+     " --set run.duration=0.3 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05"
+     " --set dem.walls.y_max=false --set gas.inflow_velocity=8 --set coupling.interval=2e-4",
+     "checkpoint at t = 0.15"},
 };
 
 std::string bed_args(const Case& c) { return std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml" + c.sets; }
@@ -102,6 +108,16 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   if (std::string(c.name) == "auto_interval") {  // the interval changed before the checkpoint
     const std::string s = read_file(cut + "/summary.json");
     EXPECT_GT(json_number(s, "halvings", "automatic_interval"), 0.0) << s;
+  }
+  if (std::string(c.name) == "open_top") {  // particles left before and after the checkpoint
+    const auto removed = plumbing::read_dataset(cut + "/run.h5", "/series/particles_removed", "run.h5").values;
+    const auto time = plumbing::read_dataset(cut + "/run.h5", "/series/time", "run.h5").values;
+    ASSERT_EQ(removed.size(), time.size());
+    double at_checkpoint = 0.0;
+    for (std::size_t k = 0; k < time.size(); ++k)
+      if (time[k] <= resumed_at + 1e-12) at_checkpoint = removed[k];
+    EXPECT_GT(at_checkpoint, 0.0);
+    EXPECT_GT(removed.back(), at_checkpoint);
   }
   if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
     const std::string s = read_file(cut + "/summary.json");
