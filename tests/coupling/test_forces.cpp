@@ -221,6 +221,53 @@ TEST(Forces, PressureGradientForce) {
   EXPECT_NEAR(b.pressure[0].y, (5000 + 1.2 * 9.81) * vp, 1e-12 * 5000 * vp);
 }
 
+// An open domain: particles flagged removed (ParticleSet::removed), parked outside the grid
+// as a DEM leaves them, are not mapped, feel no force and are not checked; the others map
+// and feel what they would without them (to round-off: their chunked sums differ in order).
+TEST(Forces, RemovedParticlesAreMappedOutAndFeelNothing) {
+  const Grid g = paper_grid();
+  Bed all = random_bed(g, 600, 4e-3, 6e-3, 23, 2.0);  // coarse grains: d_f given
+  Bed kept;
+  std::vector<std::uint8_t> removed(all.x.size(), 0);
+  for (std::size_t i = 0; i < all.x.size(); ++i) {
+    if (i % 7 == 3) {
+      removed[i] = 1;
+      all.x[i].y = g.hi.y + 0.01 + 1e-4 * static_cast<double>(i);  // above the open top
+      continue;
+    }
+    kept.x.push_back(all.x[i]);
+    kept.v.push_back(all.v[i]);
+    kept.r.push_back(all.r[i]);
+    kept.df.push_back(all.df[i]);
+  }
+  ParticleSet with = all.view();
+  with.removed = removed;
+  std::vector<Vec3> u(g.cells(), Vec3{0.02, 0.9, -0.01}), gp(g.cells(), Vec3{0, -3000, 0});
+  for (const char* scheme : {"centre", "divided", "smoothed"}) {
+    Mapper ma(g, MappingParams{scheme, 0.0, 0.01}, 6e-3), mk(g, MappingParams{scheme, 0.0, 0.01}, 6e-3);
+    const CellFields& fa = ma.map(with);
+    const CellFields& fk = mk.map(kept.view());
+    EXPECT_NEAR(fa.particle_volume, kept.volume(), 1e-13 * kept.volume()) << scheme;
+    EXPECT_LT(fa.volume_residual, 1e-12) << scheme;
+    for (std::size_t c = 0; c < g.cells(); ++c) ASSERT_NEAR(fa.porosity[c], fk.porosity[c], 1e-12) << scheme << " cell " << c;
+    ForceModel a(g, drag_laws().make("di_felice", "f"), kAir), k(g, drag_laws().make("di_felice", "f"), kAir);
+    const ParticleForces& pa = a.compute(with, fa, GasFields{u, gp});
+    const ParticleForces& pk = k.compute(kept.view(), fk, GasFields{u, gp});
+    for (std::size_t i = 0, j = 0; i < all.x.size(); ++i) {
+      if (removed[i]) {
+        EXPECT_EQ(pa.total[i], Vec3{}) << i;
+        EXPECT_EQ(pa.beta[i], 0.0) << i;
+        continue;
+      }
+      EXPECT_NEAR(pa.drag[i].y, pk.drag[j].y, 1e-10 * std::abs(pk.drag[j].y)) << scheme << " particle " << i;
+      EXPECT_NEAR(pa.pressure[i].y, pk.pressure[j].y, 1e-12 * std::abs(pk.pressure[j].y)) << i;
+      ++j;
+    }
+    for (std::size_t c = 0; c < g.cells(); ++c)
+      ASSERT_NEAR(a.last_exchange().beta[c], k.last_exchange().beta[c], 1e-10 * (1.0 + k.last_exchange().beta[c])) << c;
+  }
+}
+
 }  // namespace
 }  // namespace cgc::coupling
 
