@@ -23,7 +23,8 @@ velocity (the row's settings at their defaults). Each point is one of:
                 values, an overlap above 5% of the diameter, a pressure solve left above
                 1e-6 of its residual, a solid-volume or momentum exchange residual above
                 1e-6, a particle centre outside the box at the end, or particles lost
-                (fewer in the last frame than the run started with, through closed walls),
+                (the last frame holds other than the particles the run started with less
+                those counted out through an open face),
                 or the porosity floor acting on more than 1% of the gas cells per
                 coupling step on average (the gas then flows through a porosity the
                 particles do not have; the run warns once, at the first hit);
@@ -77,8 +78,12 @@ def silent_reason(s, run_dir):
             x = h[f"frames/{last}/particles/position"][()]
     except (OSError, KeyError) as e:
         return f"run.h5 unreadable ({e})"
-    if "particles" in s and len(x) < s["particles"]:
-        return f"{s['particles'] - len(x)} of {s['particles']} particles lost by the end"
+    # An open domain's frames hold the particles left in the box: every other one must have
+    # been counted out (summary "removed"), or it was lost.
+    removed = s.get("removed", {}).get("particles", 0)
+    if "particles" in s and len(x) != s["particles"] - removed:
+        return (f"{s['particles'] - removed - len(x)} of {s['particles']} particles lost by the end "
+                f"({removed} counted out through an open face)")
     lo, hi = s["grid"]["lo"], s["grid"]["hi"]
     out = [(i, k) for k in range(3) for i in np.nonzero((x[:, k] < lo[k]) | (x[:, k] > hi[k]))[0][:1]]
     if out:
@@ -117,6 +122,9 @@ def notes(s, overlap=None):
     if hits:
         out.append(f"porosity floor hit {hits} times (porosity before it down to "
                    f"{s['coupling'].get('min_porosity_before_floor', float('nan')):.3g})")
+    if s.get("removed", {}).get("particles", 0):
+        r = s["removed"]
+        out.append(f"{r['particles']} particles ({100 * r['mass_fraction']:.3g}% of the mass) left through an open face")
     if overlap is None and s.get("max_overlap_ratio", 0.0) > 0.01:
         out.append(f"overlap {s['max_overlap_ratio']:.3g} of a diameter at the end")
     elif overlap is not None and overlap > 0.01:

@@ -1,12 +1,12 @@
 # Stability map of the inflow velocity (docs/STABILITY.md): v0 from 1 to 3 m/s (0.75 to
 # 2.2 x the measured lift-off velocity of 1.39 m/s) across, the coupling interval (= the gas
-# step) down, on the resolved 6 mm bed under its lid (dem.walls.y_max: true, the top wall
-# 0.1 m above the settled bed's surface), 0.2 s each from the settled bed: at 3 m/s the bed
-# is thrown against the lid. The reference of each velocity is the scene at a 0.5 ms
-# interval (the scene's 1 ms is a point of the map). The open top (dem.walls.y_max: false) is not built yet: add
-# false to the grid once particles leaving the box are removed and counted.
+# step) down, on the resolved 6 mm bed, 0.2 s each from the settled bed, twice: under its lid
+# (bed 6mm: dem.walls.y_max: true, the top wall 0.1 m above the settled bed's surface; at
+# 3 m/s the bed is thrown against it) and with an open top (bed 6mm_open: y_max: false, the
+# grains that leave the box removed and counted). The reference of each velocity is its
+# bed's scene at a 0.5 ms interval (the scene's 1 ms is a point of the map).
 #   scripts/study bench/stability/inflow.yaml --jobs 1 && bench/stability/classify.py bench/stability/inflow.yaml --across v0 --down interval
-# About 9 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
+# About 9 minutes per bed on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
 name: stability_inflow
 velocities: [1.0, 1.5, 2.0, 2.5, 3.0]
 set:
@@ -17,6 +17,9 @@ beds:
   - name: 6mm
     scene: scenes/bed_6mm.yaml
     reference: {scene: scenes/bed_6mm.yaml, set: {coupling.interval: 5.0e-4}}
+  - name: 6mm_open
+    scene: scenes/bed_6mm.yaml
+    set: {dem.walls.y_max: false}
+    reference: {scene: scenes/bed_6mm.yaml, set: {coupling.interval: 5.0e-4, dem.walls.y_max: false}}
 grid:
   coupling.interval: [1.0e-3, 2.0e-3, 4.0e-3]
-  dem.walls.y_max: [true]
