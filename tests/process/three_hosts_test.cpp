@@ -53,6 +53,20 @@ class Hosts {
     // The links answer (ping is not everywhere: a tcp connect through bash is).
     return "";
   }
+  /// A fourth host for the DEM's second MPI rank, linked to the DEM's (10.213.3.1 there,
+  /// 10.213.3.2 here); "" when done, else why not.
+  std::string add_rank_host() {
+    if (const Finished f = run_command("ip netns add " + ns("e"), 10); f.status != 0) return f.output;
+    made_.push_back(ns("e"));
+    const std::string a = prefix_ + "e0", b = prefix_ + "e1";
+    for (const std::string& c : {"ip -n " + ns("e") + " link set lo up", "ip link add " + a + " type veth peer name " + b,
+                                 "ip link set " + a + " netns " + ns("d"), "ip link set " + b + " netns " + ns("e"),
+                                 "ip -n " + ns("d") + " addr add 10.213.3.1/30 dev " + a,
+                                 "ip -n " + ns("e") + " addr add 10.213.3.2/30 dev " + b,
+                                 "ip -n " + ns("d") + " link set " + a + " up", "ip -n " + ns("e") + " link set " + b + " up"})
+      if (const Finished f = run_command(c, 10); f.status != 0) return c + ": " + f.output;
+    return "";
+  }
   /// The coupler's end of `peer`'s link.
   std::string link(const char* peer) const { return prefix_ + peer + "0"; }
 
@@ -61,11 +75,11 @@ class Hosts {
   std::vector<std::string> made_;
 };
 
-std::string hosts_file(const Hosts& h, const std::string& dir, const std::string& out) {
+std::string hosts_file(const Hosts& h, const std::string& dir, const std::string& out, const std::string& dem_extra = "") {
   const std::string path = dir + "/hosts";
   write_file(path, "# three network namespaces of this machine\n"
                    "coupler " + h.ns("c") + " bind=tcp://0.0.0.0:5555 out=" + out + " work=" + dir + "/c\n" +
-                   "dem " + h.ns("d") + " connect=tcp://10.213.1.1:5555 work=" + dir + "/d\n" +
+                   "dem " + h.ns("d") + " connect=tcp://10.213.1.1:5555 work=" + dir + "/d" + dem_extra + "\n" +
                    "fluid " + h.ns("f") + " connect=tcp://10.213.2.1:5555 work=" + dir + "/f\n");
   return path;
 }
@@ -129,6 +143,39 @@ TEST(ThreeHosts, OverCurveBitIdenticalToIpcAndACutLinkStopsWithinTheBound) {
   }
   EXPECT_NE(read_file(dir + "/logs/dem.log").find("the coupler is gone"), std::string::npos)
       << read_file(dir + "/logs/dem.log");
+}
+
+// The DEM on LAMMPS over two MPI ranks on two hosts (issue 14): rank 0 on the DEM's host,
+// rank 1 on a fourth, the ranks talking over their own link (10.213.3.0/30), Open MPI
+// starting rank 1 through an agent that runs it in that host's namespace (as ssh would on
+// a real machine). The results are bit-identical to the same two ranks on this host
+// (scripts/run --dem-ranks 2): the decomposition and every sum are the same, only the
+// transport between the ranks differs.
+TEST(ThreeHosts, TheLammpsDemOnTwoRanksOnTwoHostsMatchesItsRunOnOneHost) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root (CAP_NET_ADMIN) to make network namespaces";
+  if (access((std::string(CGC_BINARY_DIR) + "/dem_service/lammps/dem_lammps").c_str(), X_OK) != 0)
+    GTEST_SKIP() << "dem_lammps is not built here (liblammps-dev absent)";
+  Hosts hosts;
+  if (std::string why = hosts.make(); !why.empty() || !(why = hosts.add_rank_host()).empty())
+    GTEST_SKIP() << "this kernel or container refuses network namespaces and veth links: " << why;
+  const std::string dir = fresh_dir("lammps_hosts");
+  const std::string sets = " --set run.duration=0.02 --set dem.engine=lammps";
+  const Finished local = run_command(run_script() + " " + CGC_SOURCE_DIR + "/tests/process/tiny_bed.yaml --out " + dir +
+                                         "/local --dem-ranks 2" + sets, 300);
+  ASSERT_EQ(local.status, 0) << local.output;
+  // Open MPI's agent for rank 1's host: HOST COMMAND... run in the namespace of that address.
+  const std::string agent = dir + "/netns_rsh";
+  write_file(agent, "#!/bin/sh\necho \"$1\" >> " + agent + ".log\ncase \"$1\" in 10.213.3.1) ns=" + hosts.ns("d") + ";; 10.213.3.2) ns=" + hosts.ns("e") +
+                        ";; *) echo \"netns_rsh: unknown host $1\" >&2; exit 1;; esac\nshift\nexec ip netns exec \"$ns\" sh -c \"$*\"\n");
+  run_command("chmod +x " + agent);
+  const std::string extra = " ranks=2 mpi-hosts=10.213.3.1,10.213.3.2 mpi-agent=" + agent + " mpi-net=10.213.3.0/30";
+  const Finished two = run_command(launch(dir, hosts_file(hosts, dir, dir + "/two", extra), sets), 300);
+  const std::string dlog = read_file(dir + "/logs/dem.log");
+  ASSERT_EQ(two.status, 0) << two.output << read_file(dir + "/logs/coupler.log") << dlog;
+  EXPECT_NE(dlog.find("on 2 MPI rank(s)"), std::string::npos) << dlog;
+  EXPECT_NE(read_file(agent + ".log").find("10.213.3.2"), std::string::npos) << "rank 1 was not started on the fourth host";
+  const Finished same = run_command(script("compare_runs") + " " + dir + "/local " + dir + "/two", 60);
+  EXPECT_EQ(same.status, 0) << same.output;
 }
 
 }  // namespace
