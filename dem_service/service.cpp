@@ -156,6 +156,7 @@ void DemService::fill_bulk(wire::State& st) const {
   const dem::Diagnostics diag = solver_->diagnostics(/*with_elastic_energy=*/false);  // not sent
   st.set_kinetic_energy(diag.kinetic_energy);
   st.set_max_overlap_ratio(diag.max_overlap_ratio);
+  st.set_max_overlap_particle(static_cast<std::uint32_t>(diag.max_overlap_particle));
   st.set_mean_contacts(diag.mean_contacts);
   const dem::BedSummary bed = dem::measure_bed(*solver_, diag);
   st.set_bed_height(bed.bed_height);

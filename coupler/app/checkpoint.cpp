@@ -17,7 +17,7 @@ void dem_image(IO& io, D& p) {
   const std::size_t n = p.position.size();
   io.sized(n, "particles", p.velocity, p.radius);
   io.item(p.angular_velocity);  // only as fresh as the last answer that carried it
-  io.item(p.kinetic_energy, p.max_overlap_ratio, p.mean_contacts, p.bed_height, p.bulk_packing_fraction,
+  io.item(p.kinetic_energy, p.max_overlap_ratio, p.max_overlap_particle, p.mean_contacts, p.bed_height, p.bulk_packing_fraction,
           p.compute_seconds, p.steps_done, p.partial, p.changed);
   io.sized(p.changed.size(), "changed particles", p.changed_from_position, p.changed_from_velocity);
   io.item(p.sleep);
@@ -46,6 +46,7 @@ void state_image(IO& io, S& s) {
   auto& h = s.hold;
   io.item(h.change, h.velocity_before, h.gradient_before, h.porosity_solved, h.solved_at, h.held_since);
   io.item(s.interval);
+  io.item(s.floor.hits, s.floor.lowest_cell, s.floor.lowest, s.floor.shares);
 }
 
 /// The run's time base and where run.h5 stands, in one order for both directions.

@@ -18,7 +18,7 @@
 namespace cgc::coupler {
 
 /// The layout of the coupler's image; a checkpoint of another is refused.
-inline constexpr const char* kCheckpointLayout = "cgcosim checkpoint 2 (protocol 3)";
+inline constexpr const char* kCheckpointLayout = "cgcosim checkpoint 3 (protocol 3)";
 
 struct Checkpoint {
   Tick tick = 0;

@@ -60,6 +60,9 @@ void Interphase::map_porosity(CouplerState& state) {
     state.stats.worst_volume_residual =
         std::max(state.stats.worst_volume_residual, cells_->volume_residual);
     state.stats.min_porosity = std::min(state.stats.min_porosity, cells_->min_raw_porosity);
+    state.floor.hits = cells_->floor_hits;
+    state.floor.lowest = cells_->min_raw_porosity;
+    state.floor.lowest_cell = cells_->min_raw_cell;
   }
   state.costs.mapping += since(t0);
 }
@@ -133,6 +136,8 @@ void Interphase::restore(std::string_view image) {
   in.finish();
   cells_ = mapped ? &mapper_->last() : nullptr;
 }
+
+double Interphase::floor_passing(double share) const { return mapper_->floor_passing(share); }
 
 std::size_t Interphase::floor_hits() const {
   return mapper_->floor_hits_total() + reused_floor_hits_;

@@ -60,6 +60,9 @@ class Interphase {
   const std::string& porosity_scheme() const { return scheme_; }
   /// Cells where the porosity floor acted, over the run.
   std::size_t floor_hits() const;
+  /// The largest coupling.porosity_floor that would have acted on at most `share` of the
+  /// cells of the last mapping (coupling::Mapper::floor_passing).
+  double floor_passing(double share) const;
 
   /// Checkpoints: the last mapping and forces, which the next step continues (a partial
   /// re-mapping, the forces kept while the gas is held).

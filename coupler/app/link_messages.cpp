@@ -102,6 +102,7 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
   into.sleep = {z.asleep(), z.particle_steps_slept(), z.sleeps(), z.wakes(), z.steps_all_asleep()};
   into.kinetic_energy = s.kinetic_energy();
   into.max_overlap_ratio = s.max_overlap_ratio();
+  into.max_overlap_particle = s.max_overlap_particle();
   into.mean_contacts = s.mean_contacts();
   into.bed_height = s.bed_height();
   into.bulk_packing_fraction = s.bulk_packing_fraction();

@@ -22,6 +22,7 @@ struct DemState {
   std::vector<double> radius;      ///< [m]; from the answer to Setup
   double kinetic_energy = 0.0;     ///< translational + rotational [J]
   double max_overlap_ratio = 0.0;  ///< largest overlap / diameter [-]
+  std::uint32_t max_overlap_particle = 0;  ///< the particle of that contact (the lower id of a pair)
   double mean_contacts = 0.0;      ///< contacts per particle [-]
   double bed_height = 0.0;         ///< [m]
   double bulk_packing_fraction = 0.0;  ///< [-]

@@ -94,6 +94,17 @@ struct IntervalState {
   Tick ticks(Tick ticks_max) const { return ticks(ticks_max, this->level); }
 };
 
+/// The porosity floor (coupling.porosity_floor) in the mappings: the last one's figures,
+/// and the window RunWatch stops on (guards.hpp).
+struct FloorState {
+  std::size_t hits = 0;         ///< cells the floor acted on in the last mapping
+  std::size_t lowest_cell = 0;  ///< that mapping's cell of the lowest porosity before the floor
+  double lowest = 1.0;          ///< that porosity [-]
+  /// The share of the cells floored in the mapping of each of the last coupling steps,
+  /// oldest first (at most kFloorWindow, guards.hpp).
+  std::vector<double> shares;
+};
+
 struct CouplerState {
   Tick tick = 0;  ///< simulated time, in ticks of the DEM step
   std::size_t coupling_steps = 0;
@@ -112,6 +123,7 @@ struct CouplerState {
   SkipCounts skipped;
   GasHoldState hold;
   IntervalState interval;
+  FloorState floor;
 };
 
 /// The spacing of the bed series' samples for their statistics [s]: the coupling interval,

@@ -298,9 +298,7 @@ const CellFields& Mapper::finish() {
   const double vcell = grid_.cell_volume();
   const auto ncell = static_cast<std::int64_t>(grid_.cells());
   std::int64_t hits = 0;
-  double min_raw = 1.0;
-#pragma omp parallel for schedule(static) reduction(+ : hits) reduction(min : min_raw) \
-    if (ncell >= kParallelMinValues)
+#pragma omp parallel for schedule(static) reduction(+ : hits) if (ncell >= kParallelMinValues)
   for (std::int64_t ci = 0; ci < ncell; ++ci) {
     const auto c = static_cast<std::size_t>(ci);
     const double* f = cells + c * kComp;
@@ -308,7 +306,6 @@ const CellFields& Mapper::finish() {
     fields_.solid_volume[c] = vs;
     fields_.solid_velocity[c] = vs > 0.0 ? Vec3{f[1] / vs, f[2] / vs, f[3] / vs} : Vec3{};
     const double eps = 1.0 - vs / vcell;
-    min_raw = std::min(min_raw, eps);
     if (eps < floor_) {
       fields_.porosity[c] = floor_;
       ++hits;
@@ -318,10 +315,19 @@ const CellFields& Mapper::finish() {
   }
   double particle_volume = 0.0;
   for (double v : chunk_volume_) particle_volume += v;
-  double mapped = 0.0;
-  for (double v : fields_.solid_volume) mapped += v;
+  double mapped = 0.0, min_raw = 1.0;
+  std::size_t min_cell = 0;
+  for (std::size_t c = 0; c < fields_.solid_volume.size(); ++c) {  // the lowest porosity and its cell
+    const double vs = fields_.solid_volume[c];
+    mapped += vs;
+    if (const double eps = 1.0 - vs / vcell; eps < min_raw) {
+      min_raw = eps;
+      min_cell = c;
+    }
+  }
   fields_.floor_hits = static_cast<std::size_t>(hits);
   fields_.min_raw_porosity = min_raw;
+  fields_.min_raw_cell = min_cell;
   fields_.particle_volume = particle_volume;
   fields_.volume_residual = particle_volume > 0.0 ? std::abs(mapped - particle_volume) / particle_volume : 0.0;
   if (fields_.floor_hits > 0 && floor_hits_total_ == 0)
@@ -332,13 +338,27 @@ const CellFields& Mapper::finish() {
   return fields_;
 }
 
+double Mapper::floor_passing(double share) const {
+  CGC_ASSERT(share >= 0.0 && share < 1.0, "Mapper::floor_passing: a share in [0, 1)");
+  const std::size_t cells = fields_.solid_volume.size();
+  if (cells == 0) return 1.0;
+  std::vector<double> eps(cells);
+  const double vcell = grid_.cell_volume();
+  for (std::size_t c = 0; c < cells; ++c) eps[c] = 1.0 - fields_.solid_volume[c] / vcell;
+  // At most m cells below the (m+1)-th smallest value, ties included.
+  const auto m = std::min(cells - 1, static_cast<std::size_t>(std::floor(share * static_cast<double>(cells))));
+  std::nth_element(eps.begin(), eps.begin() + static_cast<std::ptrdiff_t>(m), eps.end());
+  return eps[m];
+}
+
 template <typename IO, typename M>
 void Mapper::image(IO& io, M& m) {
   const std::size_t cells = m.grid_.cells();
   io.item(m.raw_);
   io.sized(m.chunk_volume_.size(), "mapping chunks", m.chunk_volume_);
   io.sized(cells, "cell fields", m.fields_.porosity, m.fields_.solid_volume, m.fields_.solid_velocity);
-  io.item(m.fields_.floor_hits, m.fields_.min_raw_porosity, m.fields_.particle_volume, m.fields_.volume_residual);
+  io.item(m.fields_.floor_hits, m.fields_.min_raw_porosity, m.fields_.min_raw_cell, m.fields_.particle_volume,
+          m.fields_.volume_residual);
   io.item(m.floor_hits_total_);
 }
 

@@ -66,6 +66,7 @@ struct CellFields {
   std::vector<Vec3> solid_velocity;  ///< volume-weighted mean particle velocity; 0 where empty [m/s]
   std::size_t floor_hits = 0;        ///< cells where the floor acted in this call
   double min_raw_porosity = 1.0;     ///< smallest porosity before the floor [-]
+  std::size_t min_raw_cell = 0;      ///< the cell where it is (the lowest index on a tie)
   double particle_volume = 0.0;      ///< sum of the particles' volumes 4/3 pi r^3 [m^3]
   double volume_residual = 0.0;      ///< |sum solid_volume - particle_volume| / particle_volume [-]
 };
@@ -97,6 +98,11 @@ class Mapper {
 
   /// Cells the floor has acted on over all calls so far.
   std::size_t floor_hits_total() const { return floor_hits_total_; }
+
+  /// The largest porosity floor that would have acted on at most `share` (in [0, 1)) of
+  /// the cells of the last mapping: its (floor(share x cells) + 1)-th smallest porosity
+  /// before the floor (a floor acts on the cells strictly below it). 1 before any mapping.
+  double floor_passing(double share) const;
 
   /// The fields of the last map() or update() (empty before).
   const CellFields& last() const { return fields_; }

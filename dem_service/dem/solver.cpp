@@ -1119,6 +1119,17 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     d.mean_contacts = n_ > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n_) : 0.0;
   }
   d.max_overlap_ratio = worst;
+  if (worst > 0.0) {
+    // Which particle: one serial pass over the contacts for the one whose ratio is `worst`
+    // (the same expressions, so the same bits), the lowest id where several are.
+    std::size_t who = std::numeric_limits<std::size_t>::max();
+    for (std::size_t p = 0; p < np; ++p)
+      if (s.touching(p) && pair_ratio(p) == worst)
+        who = std::min<std::size_t>(who, std::min(s.id[s.pairs.first[p]], s.id[s.pairs.second[p]]));
+    for (std::size_t i = 0; i < n_; ++i)
+      if (wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
+    d.max_overlap_particle = who == std::numeric_limits<std::size_t>::max() ? 0 : who;
+  }
   d.bed_height = surface_height(s.x, s.r, s.box, 2.0 * s.r_max);
   return d;
 }

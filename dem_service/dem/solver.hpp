@@ -121,6 +121,9 @@ struct Diagnostics {
   /// Largest overlap over contacts, divided by the mean diameter of the pair (r_i + r_j)
   /// or, at a wall, by the particle's diameter [-].
   double max_overlap_ratio = 0.0;
+  /// The particle (by id) of that contact: the lower id of a pair, or the particle at the
+  /// wall; the lowest such id where contacts tie. 0 without contacts.
+  std::size_t max_overlap_particle = 0;
   double mean_contacts = 0.0;      ///< particle-particle contacts per particle (x2 / N)
   /// Top of the bed [m]: the mean over x-z columns (one largest diameter wide, inside the
   /// walls' x-z extent) of the highest particle top (y + r) whose centre lies in the

@@ -363,7 +363,7 @@ dem::Diagnostics Engine::diagnostics() const {
   }
   dem::PairList list;
   dem::build_pairs(grid, xs, rs, 0.0, 1, list);
-  std::size_t contacts = 0;
+  std::size_t contacts = 0, who = 0;
   double worst = 0.0;
   for (std::size_t q = 0; q < list.size(); ++q) {
     const std::uint32_t i = list.first[q], j = list.second[q];
@@ -371,16 +371,24 @@ dem::Diagnostics Engine::diagnostics() const {
     const double dist = std::sqrt(dot(dx, dx)), reach = rs[i] + rs[j];
     if (!(dist < reach)) continue;
     ++contacts;
-    worst = std::max(worst, (reach - dist) / reach);
+    // The particle of the deepest contact (dem::Diagnostics): the lower id, the lowest on a tie.
+    const double ratio = (reach - dist) / reach;
+    const std::size_t id = std::min(order[i], order[j]);
+    if (ratio > worst || (ratio == worst && id < who)) who = id;
+    worst = std::max(worst, ratio);
   }
   const dem::WallSet walls = dem::WallSet::from(params_.walls);
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) {
       double delta = 0.0, sign = 0.0;
-      if (walls.touch(a, x_[i], r_[i], delta, sign)) worst = std::max(worst, delta / (2.0 * r_[i]));
+      if (!walls.touch(a, x_[i], r_[i], delta, sign)) continue;
+      const double ratio = delta / (2.0 * r_[i]);
+      if (ratio > worst || (ratio == worst && i < who)) who = i;
+      worst = std::max(worst, ratio);
     }
   d.mean_contacts = 2.0 * static_cast<double>(contacts) / static_cast<double>(n);
   d.max_overlap_ratio = worst;
+  d.max_overlap_particle = worst > 0.0 ? who : 0;
   d.bed_height = dem::surface_height(x_, r_, params_.walls, 2.0 * r_max);
   return d;
 }

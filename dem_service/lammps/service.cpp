@@ -67,6 +67,7 @@ void LammpsService::fill_state(plumbing::Reply& answer, bool with_radii, bool wi
   const dem::Diagnostics diag = engine_.diagnostics();
   st->set_kinetic_energy(diag.kinetic_energy);
   st->set_max_overlap_ratio(diag.max_overlap_ratio);
+  st->set_max_overlap_particle(static_cast<std::uint32_t>(diag.max_overlap_particle));
   st->set_mean_contacts(diag.mean_contacts);
   const dem::BedSummary bed = dem::measure_bed(engine_.radii(), engine_.params().walls, diag);
   st->set_bed_height(bed.bed_height);

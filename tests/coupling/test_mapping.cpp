@@ -103,11 +103,35 @@ TEST(Mapping, FloorIsCounted) {
   EXPECT_DOUBLE_EQ(f.porosity[c], 0.2);
   EXPECT_NEAR(f.solid_volume[c], b.volume(), 1e-15);
   EXPECT_NEAR(f.min_raw_porosity, 1.0 - b.volume() / g.cell_volume(), 1e-12);
+  EXPECT_EQ(f.min_raw_cell, c);
   m.map(b.view());
   EXPECT_EQ(m.floor_hits_total(), 2u);
   // A sparse bed never hits it.
   Mapper sparse(g, MappingParams{"divided", 0.0, 0.2});
   EXPECT_EQ(sparse.map(random_bed(g, 100, 2e-3, 2e-3, 3).view()).floor_hits, 0u);
+}
+
+// floor_passing(share) is the largest floor that acts on at most floor(share x cells) cells:
+// mapped again with that floor the count is at most that, with the next double above it
+// one more (grains of random sizes, so no two cells share a porosity below the empty ones').
+TEST(Mapping, FloorPassingIsTheLargestFloorActingOnAtMostTheShare) {
+  const Grid g = paper_grid();  // 3000 cells of 1 cm
+  const Bed b = random_bed(g, 6000, 3e-3, 6e-3, 17);
+  Mapper m(g, MappingParams{"centre", 0.0, 0.01});
+  m.map(b.view());
+  for (double share : {0.0, 0.001, 0.01, 0.05}) {
+    const double at = m.floor_passing(share);
+    const auto most = static_cast<std::size_t>(std::floor(share * 3000.0));
+    if (!(at > 0.0 && at < 1.0)) {
+      ADD_FAILURE() << "share " << share << ": the floor " << at << " is outside (0, 1); choose another bed";
+      continue;
+    }
+    Mapper with(g, MappingParams{"centre", 0.0, at});
+    EXPECT_EQ(with.map(b.view()).floor_hits, most) << "share " << share << ", floor " << at;
+    Mapper above(g, MappingParams{"centre", 0.0, std::nextafter(at, 1.0)});
+    EXPECT_EQ(above.map(b.view()).floor_hits, most + 1) << "share " << share << ", floor " << at;
+  }
+  EXPECT_EQ(m.floor_passing(0.0), m.last().min_raw_porosity);
 }
 
 // Smoothing keeps volume inside the box: one particle in a corner cell, a wide kernel.

@@ -77,20 +77,26 @@ void expect_diagnostics_recount(const Solver& s) {
   const std::vector<double> r = s.radii();
   const Params& p = s.params();
   double worst = 0.0;
+  std::size_t who = 0;  // the particle of the deepest contact (the lower id of a pair)
+  auto take = [&](double ratio, std::size_t i) {
+    if (ratio > worst) {
+      worst = ratio;
+      who = i;
+    }
+  };
   for (std::size_t i = 0; i < x.size(); ++i) {
     for (std::size_t j = i + 1; j < x.size(); ++j) {
       const double gap = r[i] + r[j] - norm(x[i] - x[j]);
-      if (gap > 0.0) worst = std::max(worst, gap / (r[i] + r[j]));
+      if (gap > 0.0) take(gap / (r[i] + r[j]), i);
     }
     for (int a = 0; a < 3; ++a) {
-      if (p.walls.enabled[2 * a])
-        worst = std::max(worst, (r[i] - (x[i][a] - p.walls.lo[a])) / (2.0 * r[i]));
-      if (p.walls.enabled[2 * a + 1])
-        worst = std::max(worst, (r[i] - (p.walls.hi[a] - x[i][a])) / (2.0 * r[i]));
+      if (p.walls.enabled[2 * a]) take((r[i] - (x[i][a] - p.walls.lo[a])) / (2.0 * r[i]), i);
+      if (p.walls.enabled[2 * a + 1]) take((r[i] - (p.walls.hi[a] - x[i][a])) / (2.0 * r[i]), i);
     }
   }
   EXPECT_NEAR(d.max_overlap_ratio, worst, 1e-12);
   EXPECT_GT(d.max_overlap_ratio, 0.0);
+  EXPECT_EQ(d.max_overlap_particle, who);
 }
 
 TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
