@@ -173,8 +173,7 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
       const double m = sphere_mass(p.density, 0.5 * p.diameter);
       worst = std::max(worst, spring_dashpot::peak_overlap(s.dem.contact_k_n(), s.dem.restitution, m, speed) / p.diameter);
     }
-    Criterion o{"peak overlap / diameter", worst, RunWatch::kOverlapWarn, RunWatch::kOverlapLimit, "dem.stiffness",
-                "", "", false};
+    Criterion o{"peak overlap / diameter", worst, kImpactOverlapWarn, kImpactOverlapLimit, "dem.stiffness", "", "", false};
     o.basis = "a head-on wall impact at " + impact_why;
     o.pass = scaled("dem.stiffness", s.dem.k_n, worst, o.warn, -0.5, " N/m");
     out.push_back(o);
@@ -257,11 +256,27 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
 
     if (in.floor_hits >= 0.0) {
       // Where the floor acts, the mapped porosity is not the bed's: the bed's drag there is
-      // that of porosity coupling.porosity_floor (the coarse-cell map: +5.6-7.7%).
-      Criterion fh{"porosity floor hits at the start", in.floor_hits, 0.0, 0.0, "coupling.porosity_scheme", "", "", false};
-      fh.basis = "cells of the first mapping whose porosity fell below coupling.porosity_floor = " +
-                 num(s.coupling.porosity_floor) + " (" + scheme + " porosity)";
-      fh.pass = "coupling.porosity_scheme: smoothed, or fewer fluid.cells";
+      // that of porosity coupling.porosity_floor (the coarse-cell map: +5.6-7.7% at 0.8% of
+      // the cells; the floor map: -11% at 6.3%, -31% and -65% at 43%, all "ok" before this).
+      const double cells = static_cast<double>(grid.cells());
+      const std::string other = centre ? "coupling.porosity_scheme" : "fluid.cells";
+      const std::string other_pass = centre ? "coupling.porosity_scheme: smoothed or divided, or fewer fluid.cells "
+                                              "(larger cells)"
+                                            : "fewer fluid.cells (larger cells)";
+      Criterion fh{"porosity floor share at the start", in.floor_hits / cells, 0.0, kFloorShareLimit, other,
+                   other_pass, "", false};
+      // What passes: a floor below the porosities the bed really has, when there is one in
+      // the key's range (0, 1); else the scheme or the cells. A refusal names the floor at
+      // which at most the limit's share is floored, a warning the one at which none is.
+      const double at = fh.refused() ? in.floor_passing : in.floor_lowest;
+      if (round_down(at) > 0.0 && at < 1.0) {
+        fh.key = "coupling.porosity_floor";
+        fh.pass = "coupling.porosity_floor <= " + num(round_down(at));
+      }
+      fh.basis = "the share of the first mapping's " + num(cells) + " cells whose porosity (" + scheme +
+                 ") fell below coupling.porosity_floor = " + num(s.coupling.porosity_floor) + ": " +
+                 num(in.floor_hits) + " cells, the lowest " + num(in.floor_lowest) +
+                 "; above " + num(kFloorShareLimit) + " the gas flows through a porosity the particles do not have";
       out.push_back(fh);
     }
   }
@@ -298,7 +313,7 @@ RunWatch::RunWatch(const Scene& scene) : scene_(scene), grid_(grid_of(scene)) {
   h_min_ = std::min({h.x, h.y, h.z});
 }
 
-Watched RunWatch::check(const CouplerState& state, std::size_t step, double time, double interval) {
+Watched RunWatch::check(CouplerState& state, std::size_t step, double time, double interval) {
   Watched w;
   const DemState& p = state.particles;
   auto where = [&] {
@@ -339,16 +354,44 @@ Watched RunWatch::check(const CouplerState& state, std::size_t step, double time
   } else {
     for (std::size_t i = 0; i < p.position.size(); ++i) check_particle(i);
   }
-  if (p.max_overlap_ratio > kOverlapLimit || !std::isfinite(p.max_overlap_ratio)) {
+  const double overlap = p.max_overlap_ratio;
+  if (overlap > kOverlapLimit || !std::isfinite(overlap)) {
     std::ostringstream o;
-    o << "the largest contact overlap is " << p.max_overlap_ratio << " of a diameter at " << where()
-      << ", above the limit " << kOverlapLimit << " (dem.stiffness too low for the impacts, or the DEM step too long)";
+    o << "the largest contact overlap is " << overlap << " of a diameter (particle " << p.max_overlap_particle
+      << ") at " << where() << ", above the limit " << kOverlapLimit
+      << " (the contact law holds small overlaps only; dem.stiffness too low for the impacts)";
+    if (std::isfinite(overlap))  // the overlap of a given impact scales as 1 / sqrt(k)
+      o << "; passes at " << scaled("dem.stiffness", scene_.dem.k_n, overlap, kOverlapLimit, -0.5, " N/m")
+        << " (now " << num(scene_.dem.k_n) << " N/m)";
     throw RunError(o.str());
   }
-  if (p.max_overlap_ratio > kOverlapWarn && !warned_overlap_) {
+  if (overlap > kOverlapWarn && !warned_overlap_) {
     warned_overlap_ = true;
-    log::warn("guard: the largest contact overlap reached ", p.max_overlap_ratio, " of a diameter at ", where(),
-              " (warn above ", kOverlapWarn, ", stopped above ", kOverlapLimit, "; dem.stiffness)");
+    log::warn("guard: the largest contact overlap reached ", overlap, " of a diameter (particle ",
+              p.max_overlap_particle, ") at ", where(), " (warn above ", kOverlapWarn, ", stopped above ",
+              kOverlapLimit, "; dem.stiffness)");
+  }
+  if (scene_.needs_fluid()) {
+    // The porosity floor over the last kFloorWindow steps (fewer at the start): a mean, so
+    // that one step's dense cell does not stop a bed that the floor leaves alone.
+    FloorState& f = state.floor;
+    f.shares.push_back(static_cast<double>(f.hits) / static_cast<double>(grid_.cells()));
+    if (f.shares.size() > kFloorWindow) f.shares.erase(f.shares.begin());
+    double sum = 0.0;
+    for (double share : f.shares) sum += share;
+    const double mean = sum / static_cast<double>(f.shares.size());
+    if (mean > kFloorShareLimit) {
+      const auto ijk = grid_.ijk(f.lowest_cell);
+      std::ostringstream o;
+      o << "the porosity floor acted on " << num(100.0 * mean) << "% of the gas cells (the mean share of the last "
+        << f.shares.size() << " coupling steps), above the limit " << num(100.0 * kFloorShareLimit) << "%, at "
+        << where() << ": the lowest porosity before the floor is " << num(f.lowest) << " in cell (" << ijk[0] << ", "
+        << ijk[1] << ", " << ijk[2] << "), the floor coupling.porosity_floor = " << num(scene_.coupling.porosity_floor)
+        << "; the gas flows there through a porosity the particles do not have: coupling.porosity_scheme: smoothed "
+           "or divided (a grain spread over the cells it overlaps), larger cells (fewer fluid.cells), or a "
+           "coupling.porosity_floor below the porosity the bed really has";
+      throw RunError(o.str());
+    }
   }
   const GasState& gas = state.gas;
   if (!gas.velocity.empty()) {

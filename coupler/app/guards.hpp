@@ -11,6 +11,7 @@
 //
 // Plain arithmetic on the scene and the state: no sockets, no files.
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,21 @@ namespace cgc::coupler {
 /// Halvings of an automatic coupling interval: the shortest is max_interval / 2^this, and
 /// the DEM's steps per max_interval are a multiple of 2^this (DemSetup.steps_multiple).
 constexpr int kIntervalLevels = 4;
+
+/// The start-up forecast of the deepest contact, "peak overlap / diameter" (assess): a
+/// single head-on wall impact at the fastest speed to expect. It warns at 5% of the
+/// diameter and refuses at a quarter; it is not RunWatch's measured limit (5%), since the
+/// speed it assumes (a fall through the whole box at the terminal velocity) is conservative
+/// and a 5% refusal would turn away ordinary beds.
+constexpr double kImpactOverlapWarn = 0.05;
+constexpr double kImpactOverlapLimit = 0.25;
+
+/// The share of the gas cells the porosity floor may act on (the stability classifier's
+/// silent level): above it the gas flows through a porosity the particles do not have.
+/// Refused above it in the first mapping (assess), stopped above it as the mean over the
+/// last kFloorWindow coupling steps (RunWatch).
+constexpr double kFloorShareLimit = 0.01;
+constexpr std::size_t kFloorWindow = 10;
 
 /// One criterion. `value` above `warn` warns; above `limit` (when limit > 0) the run is
 /// refused at its start.
@@ -57,6 +73,10 @@ struct GuardInputs {
   double packing = 0.0;       ///< bulk solid fraction of the bed [-]
   double max_speed = 0.0;     ///< fastest particle at the start [m/s]
   double floor_hits = -1.0;   ///< cells the porosity floor acted on in the first mapping; < 0: not mapped yet
+  double floor_lowest = 1.0;  ///< the first mapping's lowest porosity before the floor [-]
+  /// The largest coupling.porosity_floor that would act on at most kFloorShareLimit of the
+  /// cells of the first mapping (coupling::Mapper::floor_passing) [-].
+  double floor_passing = 1.0;
 };
 
 /// The inputs from the scene alone (for --check): the bed from its particles, the DEM's
@@ -91,16 +111,22 @@ struct Watched {
 
 /// The checks of every coupling step: throws RunError, naming the quantity, the coupling
 /// step and time, the particle or cell and the value, for a non-finite particle or gas
-/// value, a particle through a wall, or an overlap beyond the hard limit of its criterion.
+/// value, a particle through a wall, an overlap above kOverlapLimit, or the porosity floor
+/// acting on more than kFloorShareLimit of the gas cells over the last kFloorWindow steps.
 class RunWatch {
  public:
   explicit RunWatch(const Scene& scene);
   /// Checks `state` after the step that ended at `time` [s] (coupling step `step`), whose
-  /// interval was `interval` [s]; returns the measured CFL and travel.
-  Watched check(const CouplerState& state, std::size_t step, double time, double interval);
+  /// interval was `interval` [s]; returns the measured CFL and travel. Adds the step's
+  /// share of floored cells to state.floor.shares (the window is checkpointed with the
+  /// state, so a resumed run stops where the whole one does).
+  Watched check(CouplerState& state, std::size_t step, double time, double interval);
 
-  static constexpr double kOverlapWarn = 0.05;   ///< of the diameter: the contact law stops being a small-overlap law
-  static constexpr double kOverlapLimit = 0.25;  ///< of the diameter: a quarter of it, no longer a contact
+  /// Of the diameter, the DEM's largest overlap at the end of a coupling step: the warning
+  /// (a small-overlap law strained), and the stop at the classifier's silent level (5%;
+  /// the plug crushed against the lid at 3 m/s reached 6.3%, docs/STABILITY.md).
+  static constexpr double kOverlapWarn = 0.02;
+  static constexpr double kOverlapLimit = 0.05;
 
  private:
   const Scene& scene_;

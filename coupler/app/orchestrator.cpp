@@ -100,7 +100,11 @@ void Orchestrator::set_up() {
               " s, min ", time_.seconds(IntervalState::ticks(n, kIntervalLevels)), " s)");
   }
   GuardInputs guard_in = run_inputs(scene_, step, state_.particles, interval());
-  if (interphase_) guard_in.floor_hits = static_cast<double>(interphase_->floor_hits());
+  if (interphase_) {  // the floor in the first mapping
+    guard_in.floor_hits = static_cast<double>(state_.floor.hits);
+    guard_in.floor_lowest = state_.floor.lowest;
+    guard_in.floor_passing = interphase_->floor_passing(kFloorShareLimit);
+  }
   enforce(assess(scene_, guard_in));
   watch_ = std::make_unique<RunWatch>(scene_);
   SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/text.hpp"
+#include "app/checkpoint.hpp"
 #include "app/guards.hpp"
 #include "core/error.hpp"
 #include "scene_fixture.hpp"
@@ -165,17 +166,41 @@ TEST(Guards, AWholeGrainInACellIsRefusedUnderTheCentreScheme) {
   EXPECT_FALSE(find(assess(smooth, estimate_inputs(smooth)), "particle volume / cell volume").refused());
 }
 
-TEST(Guards, PorosityFloorHitsOfTheFirstMappingWarnOnlyOnceTheyAreKnown) {
-  const Scene s = bed_scene(0.5, 1e-3);
+TEST(Guards, PorosityFloorShareOfTheFirstMappingWarnsOnlyOnceKnownAndIsRefusedAboveOnePercent) {
+  // 1000 cells of 4 x 8 x 4 mm; the centre scheme.
+  const Scene s = bed_scene(0.5, 1e-3, {"fluid.cells=[10,10,10]", "coupling.porosity_scheme=centre",
+                                        "coupling.porosity_floor=0.3"});
   GuardInputs in = estimate_inputs(s);  // --check: nothing mapped yet
   for (const Criterion& c : assess(s, in)) EXPECT_EQ(c.quantity.find("porosity floor"), std::string::npos);
   in.floor_hits = 0.0;
-  EXPECT_FALSE(find(assess(s, in), "porosity floor hits").warns());
-  in.floor_hits = 3.0;
-  const Criterion c = find(assess(s, in), "porosity floor hits");
+  in.floor_lowest = 0.35;
+  EXPECT_FALSE(find(assess(s, in), "porosity floor share").warns());
+  // 10 of 1000 cells: 1%, at the limit (refused above it): a warning naming the floor at
+  // which none would be floored, the lowest porosity (rounded down).
+  in.floor_hits = 10.0;
+  in.floor_lowest = 0.1234;
+  in.floor_passing = 0.31;
+  Criterion c = find(assess(s, in), "porosity floor share");
+  EXPECT_NEAR(c.value, 0.01, 1e-15);
   EXPECT_TRUE(c.warns());
   EXPECT_FALSE(c.refused());
-  EXPECT_EQ(c.key, "coupling.porosity_scheme");
+  EXPECT_EQ(c.pass, "coupling.porosity_floor <= 0.123");
+  // 11 cells: refused, naming the floor at which at most 1% would be (rounded down).
+  in.floor_hits = 11.0;
+  in.floor_passing = 0.18765;
+  c = find(assess(s, in), "porosity floor share");
+  EXPECT_EQ(refusal(c), "coupling.porosity_floor: porosity floor share at the start is 0.011, above its limit "
+                        "0.01; passes at coupling.porosity_floor <= 0.187");
+  // No floor in (0, 1) passes (the 1% quantile is negative: cells fuller than solid): the scheme.
+  in.floor_passing = -0.4;
+  in.floor_lowest = -1.7;
+  c = find(assess(s, in), "porosity floor share");
+  const std::string why = refusal(c);
+  EXPECT_EQ(why.rfind("coupling.porosity_scheme: porosity floor share at the start is 0.011", 0), 0u) << why;
+  EXPECT_NE(why.find("passes at coupling.porosity_scheme: smoothed or divided"), std::string::npos) << why;
+  // A spreading scheme leaves the cells as the key.
+  const Scene smooth = bed_scene(0.5, 1e-3, {"fluid.cells=[10,10,10]"});
+  EXPECT_EQ(find(assess(smooth, in), "porosity floor share").key, "fluid.cells");
 }
 
 TEST(Guards, TheWatchStopsANonFiniteParticleNamingIt) {
@@ -211,15 +236,41 @@ TEST(Guards, TheWatchStopsAParticleThroughAWallNamingTheWall) {
   EXPECT_NO_THROW(open_watch.check(st, 3, 0.003, 1e-3));
 }
 
-TEST(Guards, TheWatchStopsAnOverlapBeyondAQuarterDiameterAndNonFiniteGas) {
+TEST(Guards, TheWatchStopsAnOverlapAboveFivePercentNamingTheParticleAndAStiffnessThatPasses) {
+  const Scene s = small_scene({"dem.stiffness=1e4"});
+  CouplerState st = state_of(s);
+  RunWatch watch(s);
+  st.particles.max_overlap_ratio = 0.049;  // warns (above 0.02), runs on
+  st.particles.max_overlap_particle = 2;
+  EXPECT_NO_THROW(watch.check(st, 1, 0.001, 1e-3));
+  st.particles.max_overlap_ratio = 0.051;
+  try {
+    watch.check(st, 2, 0.002, 1e-3);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("the largest contact overlap is 0.051 of a diameter (particle 2) at coupling step 2 "
+                      "(t = 0.002 s), above the limit 0.05",
+                      0),
+              0u)
+        << m;
+    // The overlap of an impact goes as 1 / sqrt(k): k (0.051 / 0.05)^2 = 10404 N/m passes,
+    // rounded up to three digits.
+    const std::size_t at = m.find("passes at dem.stiffness >= ");
+    ASSERT_NE(at, std::string::npos) << m;
+    const double k = std::stod(m.substr(at + 27));
+    EXPECT_GE(k, 1e4 * std::pow(0.051 / 0.05, 2)) << m;
+    EXPECT_LE(k, 1e4 * std::pow(0.051 / 0.05, 2) * 1.01) << m;
+  }
+  // The start-up forecast keeps its own levels (a single impact at a conservative speed).
+  EXPECT_EQ(kImpactOverlapWarn, 0.05);
+  EXPECT_EQ(kImpactOverlapLimit, 0.25);
+}
+
+TEST(Guards, TheWatchStopsNonFiniteGas) {
   const Scene s = small_scene();
   CouplerState st = state_of(s);
   RunWatch watch(s);
-  st.particles.max_overlap_ratio = 0.24;
-  EXPECT_NO_THROW(watch.check(st, 1, 0.001, 1e-3));
-  st.particles.max_overlap_ratio = 0.26;
-  EXPECT_THROW(watch.check(st, 2, 0.002, 1e-3), RunError);
-  st.particles.max_overlap_ratio = 0.0;
   st.gas.pressure[3] = std::numeric_limits<double>::infinity();  // i + nx (j + ny k) = 3: cell (1, 1, 0)
   try {
     watch.check(st, 4, 0.004, 1e-3);
@@ -227,6 +278,47 @@ TEST(Guards, TheWatchStopsAnOverlapBeyondAQuarterDiameterAndNonFiniteGas) {
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("non-finite gas in cell (1, 1, 0)"), std::string::npos) << e.what();
   }
+}
+
+// 1000 cells: 9 floored per step (0.9%) runs for ever; at 12 per step (1.2%) the mean of
+// the last 10 steps passes 1% on the 4th such step ((6 x 9 + 4 x 12) / 10 = 10.2 cells),
+// not before (3rd: 9.9).
+TEST(Guards, TheWatchStopsWhenTheFloorActsOnMoreThanOnePercentOfTheCellsOverTenSteps) {
+  const Scene s = small_scene({"fluid.cells=[10,10,10]", "coupling.porosity_floor=0.3"});
+  CouplerState st = state_of(s);
+  RunWatch watch(s);
+  st.floor.hits = 9;
+  st.floor.lowest = -0.25;
+  st.floor.lowest_cell = 123;  // (3, 2, 1)
+  std::size_t step = 0;
+  auto next = [&](RunWatch& w, CouplerState& state) {
+    ++step;
+    w.check(state, step, 1e-3 * static_cast<double>(step), 1e-3);
+  };
+  for (int i = 0; i < 30; ++i) EXPECT_NO_THROW(next(watch, st));
+  EXPECT_EQ(st.floor.shares.size(), kFloorWindow);
+  st.floor.hits = 12;
+  CouplerState saved;  // the state after the 2nd step of 12: a checkpoint's image
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_NO_THROW(next(watch, st)) << "step " << i << " of 12";
+    if (i == 2) load_state(save_state(st), saved);
+  }
+  try {
+    next(watch, st);
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the porosity floor acted on 1.02% of the gas cells (the mean share of the last 10 coupling "
+                     "steps), above the limit 1%, at coupling step 34 (t = 0.034 s): the lowest porosity before "
+                     "the floor is -0.25 in cell (3, 2, 1), the floor coupling.porosity_floor = 0.3"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("coupling.porosity_scheme: smoothed"), std::string::npos) << m;
+  }
+  // Resumed from the checkpoint with a fresh watch: it stops at the same step, not before.
+  RunWatch resumed(s);
+  EXPECT_NO_THROW(resumed.check(saved, 33, 0.033, 1e-3));
+  EXPECT_THROW(resumed.check(saved, 34, 0.034, 1e-3), RunError);
 }
 
 TEST(Guards, TheWatchMeasuresTheGasCflAndTheParticleTravel) {

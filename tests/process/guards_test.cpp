@@ -55,6 +55,66 @@ TEST(Guards, ARunBeyondAHardLimitIsRefusedBeforeItsFirstStep) {
   EXPECT_EQ(json_number(summary, "coupling_steps"), 0.0) << summary;
 }
 
+// The porosity map's worst silent point (docs/STABILITY.md "The porosity floor": the centre
+// scheme on 0.5 cm cells with floor 0.2-0.3 floored 43% of the cells at every step and
+// ended "ok" 31-65% low), on the tiny bed: each 6 mm grain of its lattice (6.6 mm apart,
+// one centre per 5 mm cell at most) leaves its cell a porosity of 1 - 0.905 = 0.095, so a
+// floor of 0.3 acts on all 80 occupied cells of 648 (12%): refused before the first step,
+// naming the floor at which at most 1% of the cells would be floored (0.095: the lowest).
+TEST(Guards, ACentreSchemeBedOnSmallCellsWithAHighFloorIsRefusedAtTheStart) {
+  const std::string dir = fresh_dir("guard_floor");
+  const Finished f = run_command(run_script() + " " + tiny_bed() + " --out " + dir +
+                                     " --set fluid.cells=[6,18,6] --set coupling.porosity_scheme=centre"
+                                     " --set coupling.porosity_floor=0.3",
+                                 120);
+  EXPECT_EQ(f.status, 2) << f.output;
+  const std::string summary = read_file(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"bad_input\""), std::string::npos) << summary;
+  EXPECT_EQ(json_number(summary, "coupling_steps"), 0.0) << summary;
+  const std::string head = "coupling.porosity_floor: porosity floor share at the start is 0.123, above its limit 0.01; "
+                           "passes at coupling.porosity_floor <= ";
+  const std::size_t at = summary.find(head);
+  ASSERT_NE(at, std::string::npos) << summary;
+  const double floor = std::stod(summary.substr(at + head.size()));
+  EXPECT_GT(floor, 0.09) << summary;  // 1 - (pi/6) 0.006^3 / 0.005^3 = 0.0952, rounded down
+  EXPECT_LE(floor, 1.0 - std::acos(-1.0) / 6.0 * 216.0 / 125.0) << summary;
+}
+
+// The inflow map's silent point (the 6 mm bed at 3 m/s: the plug crushed against the lid,
+// 6.3% of a diameter, "ok"), on the tiny bed made light (200 kg/m^3) and soft (700 N/m)
+// in a box 25 cm tall: at 8 m/s the gas throws the whole bed up as a plug, which strikes
+// the lid at about 0.09 s. The start-up forecast (a single wall impact at 8 m/s: 0.18 of
+// a diameter) warns but does not refuse; the watch stops the run at the strike, naming the
+// overlap, its particle and a stiffness. Measured on five lattice seeds: 7.3% to 12.5% of
+// a diameter at the strike, all well above the 5% stop.
+TEST(Guards, ABedBlownAgainstTheLidIsStoppedByTheOverlapGuard) {
+  const std::string dir = fresh_dir("guard_lid");
+  const Finished f = run_command(run_script() + " " + tiny_bed() + " --out " + dir +
+                                     " --set gas.inflow_velocity=8 --set dem.stiffness=700"
+                                     " --set particles.fill.density=200 --set box.hi=[0.03,0.25,0.03]"
+                                     " --set fluid.cells=[3,25,3] --set coupling.interval=4e-4 --set run.duration=0.2",
+                                 120);
+  EXPECT_EQ(f.status, 1) << f.output;
+  EXPECT_NE(f.output.find("warn: guard: peak overlap / diameter = 0.178"), std::string::npos) << f.output;
+  const std::string summary = read_file(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
+  const std::string head = "\"error\": \"the largest contact overlap is ";
+  const std::size_t at = summary.find(head);
+  ASSERT_NE(at, std::string::npos) << summary;
+  const double overlap = std::stod(summary.substr(at + head.size()));
+  EXPECT_GT(overlap, 0.05) << summary;
+  const std::string error = summary.substr(at, summary.find('\n', at) - at);
+  EXPECT_NE(error.find(" of a diameter (particle "), std::string::npos) << error;
+  EXPECT_NE(error.find("above the limit 0.05"), std::string::npos) << error;
+  const std::size_t k_at = error.find("passes at dem.stiffness >= ");
+  ASSERT_NE(k_at, std::string::npos) << error;
+  EXPECT_GE(std::stod(error.substr(k_at + 27)), 700.0 * std::pow(overlap / 0.05, 2)) << error;
+  // Stopped at the strike, not before the plug left the bed nor at the end of the run.
+  const double steps = json_number(summary, "coupling_steps");
+  EXPECT_GT(steps * 4e-4, 0.05) << summary;
+  EXPECT_LT(steps * 4e-4, 0.15) << summary;
+}
+
 // The tiny bed at 0.5 m/s (below its lift-off of about 1.4 m/s) for 0.4 s, the mean
 // gradient of the second half: refused at a fixed 25 ms interval (gas CFL 1.8), it runs
 // under auto with that as its longest interval, and its gradient is that of a fixed 0.5 ms
