@@ -265,13 +265,17 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
                                             : "fewer fluid.cells (larger cells)";
       Criterion fh{"porosity floor share at the start", in.floor_hits / cells, 0.0, kFloorShareLimit, other,
                    other_pass, "", false};
-      // What passes: a floor below the porosities the bed really has, when there is one in
-      // the key's range (0, 1); else the scheme or the cells. A refusal names the floor at
-      // which at most the limit's share is floored, a warning the one at which none is.
+      // What passes: a lower floor, when one in the key's range (0, 1) does; else the scheme
+      // or the cells. A refusal names the floor at which at most the limit's share is
+      // floored, a warning the one at which none is. Under the centre scheme the scheme
+      // passes too, and is named beside it: on cells of about one grain volume the floor
+      // that passes is the porosity a single grain leaves its cell (0.095 at 0.5 cm for
+      // 6 mm grains), itself no porosity of the bed (docs/STABILITY.md "The porosity floor").
       const double at = fh.refused() ? in.floor_passing : in.floor_lowest;
       if (round_down(at) > 0.0 && at < 1.0) {
         fh.key = "coupling.porosity_floor";
-        fh.pass = "coupling.porosity_floor <= " + num(round_down(at));
+        fh.pass = "coupling.porosity_floor <= " + num(round_down(at)) +
+                  (centre ? ", or coupling.porosity_scheme: smoothed or divided" : "");
       }
       fh.basis = "the share of the first mapping's " + num(cells) + " cells whose porosity (" + scheme +
                  ") fell below coupling.porosity_floor = " + num(s.coupling.porosity_floor) + ": " +

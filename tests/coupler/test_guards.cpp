@@ -184,13 +184,14 @@ TEST(Guards, PorosityFloorShareOfTheFirstMappingWarnsOnlyOnceKnownAndIsRefusedAb
   EXPECT_NEAR(c.value, 0.01, 1e-15);
   EXPECT_TRUE(c.warns());
   EXPECT_FALSE(c.refused());
-  EXPECT_EQ(c.pass, "coupling.porosity_floor <= 0.123");
+  EXPECT_EQ(c.pass, "coupling.porosity_floor <= 0.123, or coupling.porosity_scheme: smoothed or divided");
   // 11 cells: refused, naming the floor at which at most 1% would be (rounded down).
   in.floor_hits = 11.0;
   in.floor_passing = 0.18765;
   c = find(assess(s, in), "porosity floor share");
   EXPECT_EQ(refusal(c), "coupling.porosity_floor: porosity floor share at the start is 0.011, above its limit "
-                        "0.01; passes at coupling.porosity_floor <= 0.187");
+                        "0.01; passes at coupling.porosity_floor <= 0.187, or coupling.porosity_scheme: smoothed "
+                        "or divided");
   // No floor in (0, 1) passes (the 1% quantile is negative: cells fuller than solid): the scheme.
   in.floor_passing = -0.4;
   in.floor_lowest = -1.7;
@@ -198,9 +199,11 @@ TEST(Guards, PorosityFloorShareOfTheFirstMappingWarnsOnlyOnceKnownAndIsRefusedAb
   const std::string why = refusal(c);
   EXPECT_EQ(why.rfind("coupling.porosity_scheme: porosity floor share at the start is 0.011", 0), 0u) << why;
   EXPECT_NE(why.find("passes at coupling.porosity_scheme: smoothed or divided"), std::string::npos) << why;
-  // A spreading scheme leaves the cells as the key.
-  const Scene smooth = bed_scene(0.5, 1e-3, {"fluid.cells=[10,10,10]"});
+  // A spreading scheme: the floor alone where one passes, else the cells.
+  const Scene smooth = bed_scene(0.5, 1e-3, {"fluid.cells=[10,10,10]", "coupling.porosity_floor=0.3"});
   EXPECT_EQ(find(assess(smooth, in), "porosity floor share").key, "fluid.cells");
+  in.floor_passing = 0.18765;
+  EXPECT_EQ(find(assess(smooth, in), "porosity floor share").pass, "coupling.porosity_floor <= 0.187");
 }
 
 TEST(Guards, TheWatchStopsANonFiniteParticleNamingIt) {

@@ -1,7 +1,9 @@
 // The stability guards and the automatic coupling interval through the real processes
 // (coupler/app/guards.hpp, docs/STABILITY.md "Guards"): a scene beyond a hard limit is
 // refused at --check and at the start of a run (exit 2, naming the key and a value that
-// passes), a scene just inside it runs; a bed refused at a fixed interval runs through under
+// passes), a scene just inside it runs; the stability maps' silent points are loud (a
+// centre-scheme bed on small cells under a high porosity floor refused at the start, a bed
+// blown against the lid stopped by the overlap guard); a bed refused at a fixed interval runs through under
 // coupling.interval: auto with the fixed-bed gradient of a short fixed interval, and auto
 // runs are bit-identical on one and two threads.
 #include <gtest/gtest.h>
