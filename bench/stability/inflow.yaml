@@ -6,7 +6,8 @@
 # interval (the scene's 1 ms is a point of the map). The open top (dem.walls.y_max: false) is not built yet: add
 # false to the grid once particles leaving the box are removed and counted.
 #   scripts/study bench/stability/inflow.yaml --jobs 1 && bench/stability/classify.py bench/stability/inflow.yaml --across v0 --down interval
-# About 9 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
+# About 9 minutes on one core (2026-12-16, loaded VM); 6 min 53 s with the guards, which refuse
+# the six points above the gas CFL and stop the 3 m/s ones at the lid (2026-12-16 23:28 UTC). Needs runs/settle_6mm/bed.h5.
 name: stability_inflow
 velocities: [1.0, 1.5, 2.0, 2.5, 3.0]
 set:

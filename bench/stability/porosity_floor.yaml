@@ -5,7 +5,8 @@
 # 0.1 s from the settled bed; the reference is the centre scheme at the scene's 1 cm cells
 # and floor 0.1.
 #   scripts/study bench/stability/porosity_floor.yaml --jobs 1 && bench/stability/classify.py bench/stability/porosity_floor.yaml
-# About 4 minutes on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
+# About 4 minutes on one core (2026-12-16, loaded VM); 2 min 43 s with the floor-share guard,
+# which refuses four points at their start (2026-12-16 23:38 UTC). Needs runs/settle_6mm/bed.h5.
 name: stability_porosity_floor
 set:
   run.duration: 0.1
