@@ -6,7 +6,8 @@
 # grains that leave the box removed and counted). The reference of each velocity is its
 # bed's scene at a 0.5 ms interval (the scene's 1 ms is a point of the map).
 #   scripts/study bench/stability/inflow.yaml --jobs 1 && bench/stability/classify.py bench/stability/inflow.yaml --across v0 --down interval
-# About 9 minutes per bed on one core (2026-12-16, loaded VM). Needs runs/settle_6mm/bed.h5.
+# About 7 to 9 minutes per bed on one core (2026-12-16, loaded VM: the lid's 6 min 53 s with the guards,
+# which refuse the six points above the gas CFL and stop the 3 m/s ones at the lid). Needs runs/settle_6mm/bed.h5.
 name: stability_inflow
 velocities: [1.0, 1.5, 2.0, 2.5, 3.0]
 set:

@@ -14,7 +14,7 @@
 namespace cgc::test {
 namespace {
 
-constexpr double kRhoG = 1.2, kEta = 1.8e-5, kD = 0.006;
+constexpr double kRhoG = 1.2, kEta = 1.8e-5, kD = 0.006, kRhoS = 1000.0;  // PAPER.md Table 1
 
 /// Ergun (1952), as tests/process/bed_test.cpp: dp/dy at superficial velocity v0, porosity eps.
 double ergun(double v0, double eps) {
@@ -92,6 +92,30 @@ TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes)
     // and Ergun at the bed's porosity within 10%, the bound of bed_test.cpp.
     EXPECT_NEAR(g / ergun(0.6, eps), 1.0, 0.10) << s;
     EXPECT_LT(json_number(s, "rms_speed_mean"), 5e-3) << s;
+  }
+
+  // Above lift-off (bed_test.cpp's 1.6 m/s, 1.2 x lift-off) for 0.6 s: the gas carries the
+  // bed's weight per height, (1 - eps)(rho_s - rho_g) g at the settled porosity, within that
+  // test's 15% (the bed lifts and expands; the side walls carry a little of it), on every
+  // engine; and each engine's mean gradient is the native one's within twice their combined
+  // standard error (the grains' paths part after a few collisions: only the statistics can
+  // agree).
+  const std::string high = " --set particles.file=" + dir + "/settle_native/bed.h5 --set gas.inflow_velocity=1.6"
+                           " --set run.duration=0.6 --set 'box.hi=[0.05, 0.3, 0.05]' --set 'fluid.cells=[5, 30, 5]'";
+  const std::string fluid_native = run("bed_6mm.yaml", dir + "/high_native", high);
+  const double weight = (1.0 - eps) * (kRhoS - kRhoG) * 9.81;
+  const double g_fluid = json_number(fluid_native, "dpdy_mean"), se_native = json_number(fluid_native, "dpdy_sem");
+  EXPECT_NEAR(g_fluid / weight, 1.0, 0.15) << fluid_native;
+  EXPECT_GT(json_number(fluid_native, "bed_height_growth"), 0.0) << fluid_native;
+  for (int ranks : {1, 2}) {
+    SCOPED_TRACE("the fluidised bed on " + std::to_string(ranks) + " rank(s)");
+    const std::string s = run("bed_6mm.yaml", dir + "/high_lammps" + std::to_string(ranks), high + lammps(ranks));
+    const double g = json_number(s, "dpdy_mean"), se = json_number(s, "dpdy_sem");
+    std::printf("fluidised bed at 1.6 m/s: dp/dy native %.1f +- %.1f, lammps on %d rank(s) %.1f +- %.1f Pa/m, weight %.1f Pa/m\n",
+                g_fluid, se_native, ranks, g, se, weight);
+    EXPECT_NEAR(g / weight, 1.0, 0.15) << s;
+    EXPECT_GT(json_number(s, "bed_height_growth"), 0.0) << s;
+    EXPECT_LT(std::abs(g - g_fluid), 2.0 * std::hypot(se, se_native)) << s;
   }
 }
 
