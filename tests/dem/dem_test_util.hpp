@@ -2,6 +2,7 @@
 // Shared set-up for the dem_core tests. Masses and contact times are recomputed here from
 // their textbook formulas, never taken from the code under test.
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
@@ -44,6 +45,11 @@ struct Lcg {
     return static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5;
   }
 };
+
+/// The same vectors bit for bit (the determinism and resume checks).
+inline bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
 
 /// A particle at `x` with velocity `v`.
 inline Particle particle(Vec3 x, Vec3 v = {}, double r = kRadius, Vec3 w = {}) {

@@ -14,6 +14,7 @@ namespace cgc::dem {
 namespace {
 
 using test::particle;
+using test::same_bits;
 
 // A dense box of 4 mm grains on a jittered lattice with random velocities (0.3 m/s rms
 // per axis), colliding and settling under gravity.
@@ -39,10 +40,6 @@ Box settling_box() {
   b.params.walls.hi = lattice.hi;
   b.params.dt = default_time_step(b.params, b.particles);
   return b;
-}
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {

@@ -20,10 +20,7 @@ namespace {
 
 using test::kG;
 using test::particle;
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
+using test::same_bits;
 
 // A 5 x 0.2 x 5 cm box with walls on every face but the top, open and removing.
 Params open_top() {

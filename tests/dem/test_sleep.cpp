@@ -19,10 +19,7 @@ namespace {
 
 using test::kG;
 using test::particle;
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
+using test::same_bits;
 
 std::size_t count_asleep(const Solver& s) {
   std::size_t n = 0;
