@@ -60,6 +60,39 @@ TEST(OpenDomain, ABedBlownOutOfAnOpenTopIsCountedNotAnError) {
   }
 }
 
+// A grain thrown up out of a sleeping bed under a held gas (the partial answers, the
+// partial re-mapping and the kept forces of run.skip): it leaves by the open top of a 0.6 m
+// box, the whole mapping that follows counts it out (the solid volume's residual stays at
+// round-off), and it leaves no earlier than a drag-free throw would (y0 + v0 t - g t^2 / 2
+// = 0.6 m at t = 0.230 s; the gas, slower than the grain throughout, only slows it) and
+// within 20% later (its drag at a slip of 3 m/s is a few per cent of its weight: its
+// terminal velocity in air is about 14 m/s).
+TEST(OpenDomain, AGrainLeavingASleepingBedIsCountedOut) {
+  const std::string dir = fresh_dir("open_asleep");
+  const Finished f = run_command(
+      run_script() + " " + tiny_bed() + " --out " + dir +
+          " --set dem.walls.y_max=false --set 'box.hi=[0.03, 0.6, 0.03]' --set 'fluid.cells=[3, 60, 3]'"
+          " --set 'particles.list=[{diameter: 0.006, position: [0.015, 0.1, 0.015], velocity: [0, 3.3, 0]}]'"
+          " --set run.duration=0.5 --set run.skip.sleep=true --set run.skip.steady_gas=true --set run.skip.sleep_speed=0.02"
+          " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2",
+      300);
+  ASSERT_EQ(f.status, 0) << f.output;
+  const std::string summary = read_file(dir + "/summary.json");
+  EXPECT_EQ(json_number(summary, "particles", "removed"), 1.0) << summary;
+  EXPECT_GT(json_number(summary, "partial", "mappings"), 0.0) << summary;
+  EXPECT_GT(json_number(summary, "fluid_steps_held"), 0.0) << summary;
+  EXPECT_LT(json_number(summary, "worst_solid_volume_residual", "coupling"), 1e-12) << summary;
+  const auto count = plumbing::read_dataset(dir + "/run.h5", "/series/particles_removed", "run.h5").values;
+  const auto time = plumbing::read_dataset(dir + "/run.h5", "/series/time", "run.h5").values;
+  ASSERT_EQ(count.size(), time.size());
+  std::size_t k = 0;
+  while (k < count.size() && count[k] == 0.0) ++k;
+  ASSERT_LT(k, count.size());
+  const double v0 = 3.3, t_free = (v0 - std::sqrt(v0 * v0 - 2.0 * 9.81 * 0.5)) / 9.81;
+  EXPECT_GE(time[k], t_free) << "left at " << time[k] << " s";
+  EXPECT_LE(time[k], 1.2 * t_free) << "left at " << time[k] << " s";
+}
+
 TEST(OpenDomain, UnderTheLidNothingLeaves) {
   const std::string dir = fresh_dir("lid_top");
   const Finished f = run_command(run_script() + " " + tiny_bed() + " --out " + dir + kBlown, 300);
