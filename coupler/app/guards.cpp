@@ -20,8 +20,6 @@ namespace {
 
 std::string num(double v) { return short_text(v); }
 
-Grid grid_of(const Scene& s) { return {s.fluid.cells[0], s.fluid.cells[1], s.fluid.cells[2], s.box_lo, s.box_hi}; }
-
 /// The fastest superficial inflow of the run [m/s].
 double peak_inflow(const Scene& s) {
   double v = s.gas.inflow_velocity;
@@ -30,24 +28,21 @@ double peak_inflow(const Scene& s) {
 }
 
 
-/// Rounds down to 3 significant digits (a value that passes stays passing).
-double round_down(double v) {
+/// Rounds to 3 significant digits, away from the limit (a value that passes stays passing):
+/// down, or up with `up`.
+double round3(double v, bool up = false) {
   if (!(v > 0.0) || !std::isfinite(v)) return v;
   const double p = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
-  return std::floor(v / p) * p;
+  return (up ? std::ceil(v / p) : std::floor(v / p)) * p;
 }
-double round_up(double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) return v;
-  const double p = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
-  return std::ceil(v / p) * p;
-}
+double round_down(double v) { return round3(v); }
 
 /// "key <= X unit": the value of `key` (now `now`) at which a criterion proportional to
 /// it falls to `target` (`power`: value ~ key^power).
 std::string scaled(const std::string& key, double now, double value, double target, double power,
                    const char* unit) {
   const double at = now * std::pow(target / value, 1.0 / power);
-  return key + (power > 0 ? " <= " : " >= ") + num(power > 0 ? round_down(at) : round_up(at)) + unit;
+  return key + (power > 0 ? " <= " : " >= ") + num(round3(at, power < 0)) + unit;
 }
 
 /// The terminal velocity [m/s] of particle `p` falling through still gas at `g` [m/s^2]:
@@ -68,15 +63,15 @@ double terminal_velocity(const ParticleSpec& p, const coupling::DragLaw& law, co
 /// The fastest impact to expect: the fastest start speed, the peak inflow (the gas carries
 /// grains up to about its superficial speed), and a fall through the whole box along
 /// gravity, limited by the terminal velocity in the gas (a grain may be thrown up to the
-/// lid and fall back). Returns the speed and says how it was found in `why`.
-double impact_speed(const Scene& s, const GuardInputs& in, std::string& why) {
+/// lid and fall back), with the scene's drag `law` in its `gas`. Returns the speed and says
+/// how it was found in `why`.
+double impact_speed(const Scene& s, const GuardInputs& in, const coupling::DragLaw& law,
+                    const coupling::GasProps& gas, std::string& why) {
   const double g = norm(s.dem.gravity);
   double height = 0.0;  // the box's extent along gravity
   for (int k = 0; k < 3; ++k) height += std::abs(s.dem.gravity[k]) / (g > 0.0 ? g : 1.0) * (s.box_hi[k] - s.box_lo[k]);
   double fall = std::sqrt(2.0 * g * height);
   if (s.needs_fluid() && g > 0.0) {
-    const coupling::DragLaw law = coupling::drag_laws().make(s.coupling.drag_law, "coupling.drag_law");
-    const coupling::GasProps gas{s.gas.density, s.gas.viscosity};
     double terminal = 0.0;
     const ParticleSpec* last = nullptr;
     for (const ParticleSpec& p : s.particles) {  // beds hold few kinds of grain: skip repeats
@@ -148,8 +143,10 @@ GuardInputs run_inputs(const Scene& s, const DemStep& step, const DemState& p, d
 
 std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
   std::vector<Criterion> out;
+  const coupling::DragLaw law = coupling::drag_laws().make(s.coupling.drag_law, "coupling.drag_law");
+  const coupling::GasProps props{s.gas.density, s.gas.viscosity};
   std::string impact_why;
-  const double impact = impact_speed(s, in, impact_why);
+  const double impact = impact_speed(s, in, law, props, impact_why);
   const bool gas = s.needs_fluid();
   const double v0 = gas ? peak_inflow(s) : 0.0;
   const double eps_bed = std::clamp(1.0 - in.packing, 0.05, 1.0);
@@ -167,11 +164,10 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
 
     // The deepest impact: a grain onto a wall (m_eff = m) at the impact speed; overlap / d
     // grows as sqrt(m) / d, so the worst grain is found over all.
-    const double speed = impact;
     double worst = 0.0;
     for (const ParticleSpec& p : s.particles) {
       const double m = sphere_mass(p.density, 0.5 * p.diameter);
-      worst = std::max(worst, spring_dashpot::peak_overlap(s.dem.contact_k_n(), s.dem.restitution, m, speed) / p.diameter);
+      worst = std::max(worst, spring_dashpot::peak_overlap(s.dem.contact_k_n(), s.dem.restitution, m, impact) / p.diameter);
     }
     Criterion o{"peak overlap / diameter", worst, kImpactOverlapWarn, kImpactOverlapLimit, "dem.stiffness", "", "", false};
     o.basis = "a head-on wall impact at " + impact_why;
@@ -193,7 +189,8 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
   }
 
   if (gas) {
-    const Vec3 h = grid_of(s).spacing();
+    const Grid grid = s.grid();
+    const Vec3 h = grid.spacing();
     const double h_min = std::min({h.x, h.y, h.z});
     const double nu = s.gas.viscosity / s.gas.density;
     const double visc = 2.0 * nu * (1.0 / (h.x * h.x) + 1.0 / (h.y * h.y) + 1.0 / (h.z * h.z));
@@ -209,19 +206,16 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
     f.pass = "coupling.interval <= " + num(round_down(f.warn / rate)) + " s";
     out.push_back(f);
 
-    const double speed = impact;
-    Criterion t{"particle travel per interval / cell", dt_couple * speed / h_min, 0.5, 0.0, "coupling.interval", "", "", true};
-    t.basis = "interval x " + num(speed) + " m/s (the impact speed above) / the smallest cell " + num(h_min) +
+    Criterion t{"particle travel per interval / cell", dt_couple * impact / h_min, 0.5, 0.0, "coupling.interval", "", "", true};
+    t.basis = "interval x " + num(impact) + " m/s (the impact speed above) / the smallest cell " + num(h_min) +
               " m: the porosity and drag lag the grains by this fraction of a cell";
-    t.pass = "coupling.interval <= " + num(round_down(0.5 * h_min / speed)) + " s";
+    t.pass = "coupling.interval <= " + num(round_down(0.5 * h_min / impact)) + " s";
     out.push_back(t);
 
     // The drag relaxation time of the fine grain (a coarse grain relaxes like it,
     // coarse_grain.hpp): tau_p = m_f / beta_f at the bed's porosity and the slip of a
     // grain at rest in the interstitial gas. A force held over an interval relaxes the
     // slip by interval / tau_p: beyond 1 it overshoots, beyond 2 it grows.
-    const coupling::DragLaw law = coupling::drag_laws().make(s.coupling.drag_law, "coupling.drag_law");
-    const coupling::GasProps props{s.gas.density, s.gas.viscosity};
     double tau = std::numeric_limits<double>::infinity();
     for (const ParticleSpec& p : s.particles) {
       const double m_f = sphere_mass(p.density, 0.5 * p.fine_diameter);
@@ -241,7 +235,6 @@ std::vector<Criterion> assess(const Scene& s, const GuardInputs& in) {
 
     double d_max = 0.0;
     for (const ParticleSpec& p : s.particles) d_max = std::max(d_max, p.diameter);
-    const Grid grid = grid_of(s);
     const std::string scheme =
         s.coupling.porosity_scheme == "auto" ? coupling::recommended_scheme(grid, d_max) : s.coupling.porosity_scheme;
     const double ratio = grid.cell_volume() / sphere_volume(0.5 * d_max);
@@ -312,7 +305,7 @@ int start_level(const Scene& s, GuardInputs in) {
   return kIntervalLevels;
 }
 
-RunWatch::RunWatch(const Scene& scene) : scene_(scene), grid_(grid_of(scene)) {
+RunWatch::RunWatch(const Scene& scene) : scene_(scene), grid_(scene.grid()) {
   const Vec3 h = grid_.spacing();
   h_min_ = std::min({h.x, h.y, h.z});
 }
@@ -329,8 +322,7 @@ Watched RunWatch::check(CouplerState& state, std::size_t step, double time, doub
     if (!p.removed.empty() && p.removed[i]) return;  // left through an open face, held as it left
     const Vec3& x = p.position[i];
     const Vec3& v = p.velocity[i];
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) || !std::isfinite(v.x) ||
-        !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    if (!finite(x) || !finite(v)) {
       std::ostringstream o;
       o << "non-finite particle " << i << " at " << where() << ": position (" << x.x << ", " << x.y << ", " << x.z
         << ") m, velocity (" << v.x << ", " << v.y << ", " << v.z << ") m/s";
@@ -400,12 +392,11 @@ Watched RunWatch::check(CouplerState& state, std::size_t step, double time, doub
   const GasState& gas = state.gas;
   if (!gas.velocity.empty()) {
     const Vec3 h = grid_.spacing();
-    const Grid& grid = grid_;
     for (std::size_t c = 0; c < gas.velocity.size(); ++c) {
       const Vec3& u = gas.velocity[c];
       const double pr = gas.pressure[c];
-      if (!std::isfinite(u.x) || !std::isfinite(u.y) || !std::isfinite(u.z) || !std::isfinite(pr)) {
-        const auto ijk = grid.ijk(c);
+      if (!finite(u) || !std::isfinite(pr)) {
+        const auto ijk = grid_.ijk(c);
         std::ostringstream o;
         o << "non-finite gas in cell (" << ijk[0] << ", " << ijk[1] << ", " << ijk[2] << ") at " << where()
           << ": velocity (" << u.x << ", " << u.y << ", " << u.z << ") m/s, pressure " << pr << " Pa";
@@ -417,7 +408,7 @@ Watched RunWatch::check(CouplerState& state, std::size_t step, double time, doub
         w.gas_cell = c;
       }
     }
-    w.gas_ijk = grid.ijk(w.gas_cell);
+    w.gas_ijk = grid_.ijk(w.gas_cell);
     if (w.gas_cfl > 1.0 && !warned_cfl_ && !scene_.coupling.adaptive) {
       warned_cfl_ = true;
       const auto ijk = w.gas_ijk;

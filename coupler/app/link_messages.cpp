@@ -2,7 +2,6 @@
 
 #include "app/guards.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -120,9 +119,10 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
                      " of particles not removed before");
     into.removed[i] = 1;
   }
+  // Those reported before (into.removed_total) and these must make the DEM's count.
+  const long long count = into.removed_total + static_cast<long long>(into.newly_removed.size());
   into.removed_total = s.removed_total();
   into.removed_mass = s.removed_mass();
-  const long long count = static_cast<long long>(std::count(into.removed.begin(), into.removed.end(), 1));
   if (into.removed_total != count || !(into.removed_mass >= 0.0))
     throw RunError("State.removed_total from " + who + " is " + std::to_string(into.removed_total) + ", but it has reported " +
                    std::to_string(count) + " particles removed");

@@ -78,8 +78,7 @@ void Orchestrator::set_up() {
   if (scene_.dem.kappa_scaled_contacts)
     log::info("coarse-grain contacts scaled by kappa = ", scene_.dem.kappa, ": k_n = ", scene_.dem.contact_k_n(),
               " N/m");
-  const Grid grid{scene_.fluid.cells[0], scene_.fluid.cells[1], scene_.fluid.cells[2],
-                  scene_.box_lo, scene_.box_hi};
+  const Grid grid = scene_.grid();
   state_.porosity.assign(grid.cells(), 1.0);
   if (scene_.needs_fluid()) {
     interphase_ = std::make_unique<Interphase>(scene_, grid, d_max);
@@ -160,7 +159,9 @@ void Orchestrator::restore() {
   if (interphase_) interphase_->restore(c.interphase);
   // Each service continues from its image; its answer must be the state the coupler holds.
   DemState dem;
-  dem.removed = state_.particles.removed;  // those it removed before: its answer reports only new ones
+  // Those it removed before: its answer reports only new ones.
+  dem.removed = state_.particles.removed;
+  dem.removed_total = state_.particles.removed_total;
   links_->dem().restore(c.tick, c.dem, dem);
   if (!same_bits(dem.position, state_.particles.position) || !same_bits(dem.velocity, state_.particles.velocity) ||
       dem.removed_total != state_.particles.removed_total || !dem.newly_removed.empty())

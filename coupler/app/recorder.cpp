@@ -75,8 +75,7 @@ constexpr std::size_t kSummaryRoom = 16 * 1024;
 Recorder::Recorder(const Scene& scene, std::string out_dir)
     : scene_(scene),
       out_dir_(std::move(out_dir)),
-      grid_{scene.fluid.cells[0], scene.fluid.cells[1], scene.fluid.cells[2], scene.box_lo,
-            scene.box_hi} {}
+      grid_(scene.grid()) {}
 
 Recorder::~Recorder() = default;
 

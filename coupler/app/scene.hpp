@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/grid.hpp"
 #include "core/ticks.hpp"
 #include "core/vec3.hpp"
 #include "coupling/statistics.hpp"
@@ -155,6 +156,8 @@ struct Scene {
   } output;
 
   bool needs_fluid() const { return fluid.model != "none"; }
+  /// The gas grid: fluid.cells over the box.
+  Grid grid() const { return {fluid.cells[0], fluid.cells[1], fluid.cells[2], box_lo, box_hi}; }
   /// A box face without a wall: particles may leave the domain (and are removed).
   bool open_domain() const {
     for (bool w : dem.walls)

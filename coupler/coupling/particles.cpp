@@ -10,8 +10,6 @@
 namespace cgc::coupling {
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 bool inside(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   // Written so that NaN fails.
   return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;

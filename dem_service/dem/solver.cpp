@@ -348,7 +348,7 @@ void EngineFor<Law, T>::rebuild() {
   // order[new] = old slot, n_new <= n entries; the per-slot arrays are permuted (and so
   // compacted) by it, and a leaving particle's pairs are dropped with it.
   const std::vector<std::uint32_t> kept = any_open ? remove_leaving() : std::vector<std::uint32_t>{};
-  const bool compact = kept.size() != x.size() && any_open;
+  const bool compact = any_open && kept.size() != x.size();
   std::vector<std::uint32_t> order;
   CellGrid grid;
   if (compact) {
