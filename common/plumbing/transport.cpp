@@ -7,6 +7,7 @@
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
 #include <atomic>
+#include <cerrno>
 #include <bit>
 #include <chrono>
 #include <cstdio>
@@ -88,13 +89,27 @@ MonitorEvent read_event(zmq::socket_t& monitor) {
 /// Which of a socket and its monitor is readable first, by `end`.
 enum class Ready { kSocket, kMonitor, kTimeout };
 
+/// Runs `call`; a signal that interrupts it (EINTR: the coupler's SIGINT and SIGTERM, a
+/// profiler's or libFuzzer's timer) is no error: false, and the wait goes on.
+template <typename F>
+bool uninterrupted(F&& call) {
+  try {
+    call();
+    return true;
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+    return false;
+  }
+}
+
 Ready wait_readable(zmq::socket_t& socket, zmq::socket_t& monitor, Clock::time_point end) {
   // A message already queued needs no poll (each poll is several system calls).
-  if (socket.get(zmq::sockopt::events) & ZMQ_POLLIN) return Ready::kSocket;
+  int events = 0;
+  if (uninterrupted([&] { events = socket.get(zmq::sockopt::events); }) && (events & ZMQ_POLLIN)) return Ready::kSocket;
   for (;;) {
     const auto left = std::chrono::duration_cast<Millis>(end - Clock::now());
     zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}, {monitor.handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items, 2, std::max(left, Millis(0)));
+    uninterrupted([&] { zmq::poll(items, 2, std::max(left, Millis(0))); });
     if (items[0].revents & ZMQ_POLLIN) return Ready::kSocket;  // messages before events
     if (items[1].revents & ZMQ_POLLIN) return Ready::kMonitor;
     if (Clock::now() >= end) return Ready::kTimeout;
