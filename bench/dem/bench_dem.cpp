@@ -16,9 +16,14 @@
 //                                           friction and without
 //   bench_dem --benchmark_filter=FreeFlight grains away from all contacts
 //   bench_dem --benchmark_filter=Neighbour  a full neighbour-list build
+//   bench_dem --benchmark_filter=Memory     bytes per grain at up to 10^7 grains
 //
 // items_per_second is particle-steps per second.
 #include <benchmark/benchmark.h>
+
+#include <malloc.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -76,13 +81,10 @@ struct Bed {
 };
 
 // The settled 6 mm bed tiled nx x nz times in x and z (one box height).
-const Bed& bed(int nx, int nz) {
-  static std::map<int, Bed> beds;
-  const int key = 100 * nx + nz;
-  auto it = beds.find(key);
-  if (it != beds.end()) return it->second;
+Bed tiled(int nx, int nz) {
   const std::vector<Vec3> base = settled_6mm();
   Bed b;
+  b.particles.reserve(base.size() * static_cast<std::size_t>(nx * nz));
   for (int i = 0; i < nx; ++i)
     for (int k = 0; k < nz; ++k)
       for (const Vec3& p : base) {
@@ -92,7 +94,16 @@ const Bed& bed(int nx, int nz) {
       }
   b.params.walls.hi = {nx * kBoxX, kBoxY, nz * kBoxZ};
   b.params.dt = default_time_step(b.params, b.particles);
-  return beds.emplace(key, std::move(b)).first->second;
+  return b;
+}
+
+// The same, kept for the benchmarks that run on it repeatedly.
+const Bed& bed(int nx, int nz) {
+  static std::map<int, Bed> beds;
+  const int key = 100 * nx + nz;
+  auto it = beds.find(key);
+  if (it != beds.end()) return it->second;
+  return beds.emplace(key, tiled(nx, nz)).first->second;
 }
 
 // Bed sizes by index: 10,374, 82,992, 290,472 grains.
@@ -195,7 +206,7 @@ void BM_NeighbourBuild(benchmark::State& state) {
   for (auto _ : state) {
     const CellGrid g = make_grid(xs, 2.0 * rs[0] + skin, threads);
     benchmark::DoNotOptimize(cell_order(g, xs, threads));
-    build_pairs(g, xs, rs, skin, threads, list);
+    build_pairs(g, xs, rs, skin, threads, false, list);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
   state.counters["pairs_per_particle"] = static_cast<double>(list.size()) / static_cast<double>(x.size());
@@ -204,6 +215,57 @@ BENCHMARK(BM_NeighbourBuild)
     ->ArgNames({"size", "threads"})
     ->ArgsProduct({{0, 2}, {1, 2}})
     ->Unit(benchmark::kMillisecond);
+
+// The process's resident memory now [bytes] (Linux /proc/self/statm).
+double resident_bytes() {
+  std::ifstream in("/proc/self/statm");
+  double pages = 0.0, resident = 0.0;
+  in >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+// Bytes allocated now (glibc: the arenas' blocks in use and the blocks mapped on their own).
+std::size_t heap_bytes() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+// Memory at scale: the settled bed tiled `tiles` x `tiles` times (31 x 31: 9,969,414
+// grains in a 3.1 x 0.3 x 3.1 m box), agitated (0.1 m/s rms per axis) so that the
+// neighbour list is rebuilt with its springs carried over, for 100 steps on `threads`.
+// Counters, per grain: `resident` the process's resident memory after the steps over what
+// it held before the bed was made; `peak` its largest resident memory (getrusage) over the
+// same, the bed handed to the solver (88 bytes a grain, freed once the solver holds it) and
+// the rebuilds' scratch included; `heap` what the solver holds allocated after the steps.
+// Run it alone (--benchmark_filter=Memory): the peak is the whole process's.
+void BM_Memory(benchmark::State& state) {
+  const int tiles = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const double before = resident_bytes();
+    const std::size_t heap0 = heap_bytes();
+    Bed b = tiled(tiles, tiles);
+    b.params.threads = static_cast<int>(state.range(1));
+    agitate(b.particles, 0.1);
+    const double n = static_cast<double>(b.particles.size());
+    Solver s(b.params, std::move(b.particles));
+    b.particles = {};
+    s.advance(100);
+    const double heap = static_cast<double>(heap_bytes() - heap0);
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    state.counters["particles"] = n;
+    state.counters["builds"] = static_cast<double>(s.neighbour_builds());
+    state.counters["resident"] = (resident_bytes() - before) / n;
+    state.counters["peak"] = (static_cast<double>(use.ru_maxrss) * 1024.0 - before) / n;
+    state.counters["heap"] = heap / n;
+  }
+}
+BENCHMARK(BM_Memory)
+    ->ArgNames({"tiles", "threads"})
+    ->Args({3, 1})
+    ->Args({31, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace cgc::dem

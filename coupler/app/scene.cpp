@@ -410,7 +410,8 @@ Scene read(SceneReader& r) {
                           "a particle that stays quiescent sleeps (held at rest, not integrated, its contacts "
                           "with sleeping particles held) until the force on it moves"});
   skip.sleep_speed = r.number({"run.skip.sleep_speed", 1e-3, 0.0, 1e3, false, "m/s",
-                               "quiescent: speed and rim speed |w| r below this ..."});
+                               "quiescent: speed and rim speed |w| r below this (for a grain touching one wall "
+                               "and no other grain, its spin about the wall's normal is not counted: nothing damps it) ..."});
   skip.sleep_force = r.number({"run.skip.sleep_force", 0.02, 0.0, 1e3, false, "",
                                "... and the net force on the particle below this fraction of its weight ..."});
   skip.sleep_time = r.number({"run.skip.sleep_time", 5e-3, 0.0, 1e6, false, "s",

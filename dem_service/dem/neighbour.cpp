@@ -71,7 +71,7 @@ std::vector<std::uint32_t> cell_order(const CellGrid& grid, const std::vector<Ve
 }
 
 void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::vector<double>& r,
-                 double skin, int threads, PairList& list) {
+                 double skin, int threads, bool reverse, PairList& list) {
   const std::size_t n = x.size();
   const std::size_t ncell = grid.cells();
   // Cell ranges of the (sorted) particles.
@@ -146,6 +146,11 @@ void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::ve
         list.first[q] = static_cast<std::uint32_t>(i);
   }
 
+  if (!reverse) {
+    list.rev_start.clear();
+    list.rev_pair.clear();
+    return;
+  }
   // Reverse index by second member (counting sort by j, stable: ascending pair index).
   list.rev_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < total; ++p) ++list.rev_start[list.second[p] + 1];

@@ -51,21 +51,24 @@ std::vector<std::uint32_t> cell_order(const CellGrid& grid, const std::vector<Ve
                                       int threads);
 
 /// A half Verlet list: each pair (i, j), i < j, with |x_i - x_j| < r_i + r_j + skin
-/// once, grouped by i; and, for the force sums, each particle's pairs as second member.
+/// once, grouped by i; and, when asked for, each particle's pairs as second member (the
+/// reverse index, which the solver's sleeping passes read).
 struct PairList {
   std::vector<std::uint32_t> first;      ///< i of each pair
   std::vector<std::uint32_t> second;     ///< j of each pair
   std::vector<std::uint32_t> row_start;  ///< pairs with first == i: [row_start[i], row_start[i+1])
   std::vector<std::uint32_t> rev_start;  ///< entries of rev_pair for second == j: [rev_start[j], ..)
-  std::vector<std::uint32_t> rev_pair;   ///< pair indices, ascending within each j
+  std::vector<std::uint32_t> rev_pair;   ///< pair indices, ascending within each j (both
+                                         ///< empty without the reverse index)
 
   /// Number of pairs.
   std::size_t size() const { return first.size(); }
 };
 
 /// Builds `list` for particles already sorted by cell of `grid` (x, r in that order):
-/// the grid's cell edges must be >= max(r_i + r_j) + skin.
+/// the grid's cell edges must be >= max(r_i + r_j) + skin. `reverse`: build the reverse
+/// index too (else rev_start and rev_pair are left empty).
 void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::vector<double>& r,
-                 double skin, int threads, PairList& list);
+                 double skin, int threads, bool reverse, PairList& list);
 
 }  // namespace cgc::dem

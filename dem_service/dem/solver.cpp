@@ -3,13 +3,16 @@
 //   1. half kick with the forces of the previous step, drift a full step;
 //   2. rebuild the neighbour list if a particle has moved half the skin (sorting the
 //      particles by cell and carrying every contact's tangential spring over);
-//   3. each listed pair's contact force, once (parallel over the first particles i of
-//      the pairs, no atomics): i sums its own pairs at once, the pair keeps the force
-//      and the other particle's torque for it;
-//   4. each particle adds the pairs it is second in, in a fixed order, then its walls;
-//      second half kick.
-// Steps 3 and 4 fix every floating-point order independently of the thread count, so
-// results are bit-identical for any number of threads (DESIGN.md, Conventions).
+//   3. the contact forces, in one pass over the particles in memory order: particle i
+//      evaluates the listed pairs (i, j), j > i, adds each force to its own sum at once
+//      and takes it off j's, so that when i's row is done every pair of i has been
+//      summed; i then adds its walls and takes its second half kick. Each thread owns a
+//      block of consecutive particles; the few pairs whose j lies in a later block are
+//      evaluated first, in parallel, and summed into both particles in their place.
+// Every particle's force is so summed in one order whatever the blocks: the pairs it is
+// second in, by pair index, then its own, by pair index, then its walls. Results are
+// therefore bit-identical for any number of threads (DESIGN.md, Conventions), and no force
+// is stored per pair.
 //
 // The dashpots see a predicted full-step velocity v(t+dt) ~ v(t+dt/2) + dt/2 a(t)
 // (Groot & Warren 1997, J. Chem. Phys. 107:4423, lambda = 1/2) rather than the half-step
@@ -20,14 +23,16 @@
 //
 // The contact law (contact.hpp) is a template parameter: EngineFor<Law, T> is the solver's
 // state with the law and its per-pair constants, and its passes over the contacts
-// (rebuild, pair_forces, sum_forces, elastic_energy) are compiled for that law. The law is
+// (rebuild, forces, the sleeping passes, elastic_energy) are compiled for that law. The law is
 // chosen once per Solver (contact_laws(), below); a whole advance() is one virtual call and
 // the law's kernel is inline in the contact loop. T (contact.hpp, Tangential) leaves out
 // what a scene does not use: the torques when every spin is frozen (dem.rotation = false),
 // and the tangential history with them at zero friction, where the Coulomb bound is zero.
 //
 // Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
-// skipped by every pass; while none sleeps, every pass is the one described above.
+// skipped by every pass; while none sleeps, every pass is the one described above. While
+// some sleep, the pairs' forces are stored (pf, ptj) and summed per particle in a second
+// pass over the live particles (pair_forces, sum_forces).
 #include "dem/solver.hpp"
 
 #include <omp.h>
@@ -209,8 +214,21 @@ struct SolverState {
   // Per listed pair.
   PairList pairs;
   std::vector<Vec3> xi;     // tangential spring, i relative to j [m]
+  // Kept only with sleeping (empty otherwise): what the held pairs and the live passes read.
   std::vector<Vec3> pf;     // force on i [N] (j gets -pf)
   std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
+
+  // The threads' blocks of the fused force pass (forces(), step 3 above): block b holds the
+  // slots [block_start[b], block_start[b + 1]). `crossing`: the listed pairs whose second
+  // particle lies in a later block than the first, ascending; block_cross[b] is the first
+  // of them in block b's rows. Per cross pair, evaluated before the blocks: the force on i
+  // and n x F_t times i's and j's lever arms. Derived from the pair list and the thread
+  // count (split_blocks), so not in checkpoints.
+  std::vector<std::uint32_t> block_start, block_cross, crossing;
+  std::vector<Vec3> cross_f, cross_ti, cross_tj;
+  int blocks_for = 0;            // the thread count they were split for (0: none yet)
+  std::size_t blocks_build = 0;  // the neighbour build they were split for
+  void split_blocks();
 
   double kick_drift();
   // Records the particles that left through an open face (appending to `gone`, their ids'
@@ -279,8 +297,7 @@ class EngineFor final : public LawEngine {
   void start() override {
     rebuild();
     // Forces at t = 0 for the first half kick; no spring increment (no step behind).
-    pair_forces(0.0);
-    sum_forces(0.0, false);
+    forces(0.0, false);
   }
 
   void advance(Tick steps) override {
@@ -290,8 +307,7 @@ class EngineFor final : public LawEngine {
       for (Tick k = 0; k < steps; ++k) {
         ++step_now;
         if (kick_drift() > trigger) rebuild();
-        pair_forces(dt);
-        sum_forces(dt, true);
+        forces(dt, true);
       }
       return;
     }
@@ -308,8 +324,12 @@ class EngineFor final : public LawEngine {
       }
       if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
-      pair_forces(dt);
-      sum_forces(dt, true);
+      if (n_asleep == 0) {
+        forces(dt, true);
+      } else {
+        pair_forces(dt);
+        sum_forces(dt, true);
+      }
       after_step();
     }
   }
@@ -323,6 +343,12 @@ class EngineFor final : public LawEngine {
   std::vector<typename Law::Pair> pc;  // the law's constants of each listed pair
 
   void rebuild();
+  // Every particle awake: the contact forces, walls and (kick) the second half kick in one
+  // pass (step 3 above); the pair forces are stored (pf) only with sleeping.
+  void forces(double dt_hist, bool kick);
+  void cross_pair(std::size_t c, double dt_hist);
+  void fused_block(std::size_t b, double dt_hist, bool kick, bool watch);
+  // Some asleep: the pair forces of the live particles stored, then summed per particle.
   void pair_forces(double dt_hist);
   void sum_forces(double dt_hist, bool kick);
   // The contact of listed pair p = (i, j) that touches, d = x_i - x_j: the law's force on i,
@@ -333,11 +359,16 @@ class EngineFor final : public LawEngine {
     double ai, aj;
   };
   PairContact contact(std::size_t i, std::uint32_t j, std::uint32_t p, const Vec3& d, double dt_hist);
+  template <typename Also, typename Clear, typename Visit>
+  void walk_row(std::size_t i, Also also, Clear clear, Visit visit);
   // One particle's part of pair_forces and sum_forces, awake or asleep (Sleep section).
   void awake_row(std::size_t i, double dt_hist);
   void asleep_row(std::size_t i, double dt_hist);
   void awake_sum(std::size_t i, double dt_hist, bool kick, bool watch);
   void asleep_sum(std::size_t i);
+  // The rest of an awake particle's step once its pair forces are summed (f, t): its
+  // walls, then (kick) the second half kick and (watch) the sleeping watch.
+  void finish(std::size_t i, Vec3 f, Vec3 t, double dt_hist, bool kick, bool watch);
 };
 
 }  // namespace
@@ -440,7 +471,7 @@ void EngineFor<Law, T>::rebuild() {
   }
   for (std::size_t k = 0; k < n; ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
 
-  build_pairs(grid, x, r, skin, nt, pairs);
+  build_pairs(grid, x, r, skin, nt, sleep.enabled, pairs);
   const std::size_t np = pairs.size();
   xi.assign(np, Vec3{});
   if (held) {
@@ -448,7 +479,7 @@ void EngineFor<Law, T>::rebuild() {
     // evaluated before they are read (their first particle is live).
     pf.assign(np, Vec3{});
     if constexpr (kTorques) ptj.assign(np, Vec3{});
-  } else {
+  } else if (sleep.enabled) {
     pf.resize(np);
     if constexpr (kTorques) ptj.resize(np);
   }
@@ -475,14 +506,114 @@ void EngineFor<Law, T>::rebuild() {
   }
 }
 
+void SolverState::split_blocks() {
+  const std::size_t n = x.size(), nb = static_cast<std::size_t>(nt);
+  block_start.resize(nb + 1);
+  for (std::size_t b = 0; b <= nb; ++b) block_start[b] = static_cast<std::uint32_t>(n * b / nb);
+  block_cross.resize(nb + 1);
+  crossing.clear();
+  for (std::size_t b = 0; b < nb; ++b) {
+    block_cross[b] = static_cast<std::uint32_t>(crossing.size());
+    const std::uint32_t end = block_start[b + 1];
+    for (std::uint32_t p = pairs.row_start[block_start[b]]; p < pairs.row_start[end]; ++p)
+      if (pairs.second[p] >= end) crossing.push_back(p);
+  }
+  block_cross[nb] = static_cast<std::uint32_t>(crossing.size());
+  cross_f.resize(crossing.size());
+  cross_ti.resize(crossing.size());
+  cross_tj.resize(crossing.size());
+  blocks_for = nt;
+  blocks_build = builds;
+}
+
 template <typename Law, Tangential T>
-void EngineFor<Law, T>::pair_forces(double dt_hist) {
-  if (n_asleep == 0) {
-    const std::size_t n = x.size();
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) awake_row(i, dt_hist);
+void EngineFor<Law, T>::forces(double dt_hist, bool kick) {
+  if (blocks_for != nt || blocks_build != builds) split_blocks();
+  const bool watch = kick && sleep.enabled;
+  const std::size_t nb = block_start.size() - 1, nc = crossing.size();
+  if (nb == 1) {
+    fused_block(0, dt_hist, kick, watch);
     return;
   }
+#pragma omp parallel num_threads(nt)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < nc; ++c) cross_pair(c, dt_hist);
+#pragma omp for schedule(static, 1)
+    for (std::size_t b = 0; b < nb; ++b) fused_block(b, dt_hist, kick, watch);
+  }
+}
+
+// A pair whose second particle lies in a later block: evaluated before the blocks, as the
+// fused pass would (both particles before their kick).
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
+  const std::uint32_t p = crossing[c], i = pairs.first[p], j = pairs.second[p];
+  const Vec3 d = x[i] - x[j];
+  const double rs = r[i] + r[j];
+  const bool touch = dot(d, d) < rs * rs;
+  if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
+  if (!touch) {
+    cross_f[c] = cross_ti[c] = cross_tj[c] = Vec3{};
+    return;
+  }
+  const PairContact k = contact(i, j, p, d, dt_hist);
+  cross_f[c] = k.f.total;
+  if constexpr (kTorques) {
+    cross_ti[c] = k.ai * k.nxt;
+    cross_tj[c] = k.aj * k.nxt;
+  }
+}
+
+// Block b of the fused pass. Its particles' sums start with the cross pairs they are second
+// in (by pair index); then each row in turn: i adds its pairs in order (the cross ones as
+// evaluated, the others evaluated now and taken off j's sum), so that i's sum is whole
+// when its row is done (every pair (k, i) has k < i), and finish() adds its walls and
+// kicks it. No later row reads i, and no earlier one is left to read it.
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch) {
+  const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
+  const bool keep = !pf.empty();
+  for (std::uint32_t i = b0; i < b1; ++i) fc[i] = tc[i] = Vec3{};
+  const std::size_t nc = crossing.size();
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t j = pairs.second[crossing[c]];
+    if (j < b0 || j >= b1) continue;
+    fc[j] -= cross_f[c];
+    if constexpr (kTorques) tc[j] -= cross_tj[c];
+  }
+  std::uint32_t next_cross = block_cross[b];
+  for (std::uint32_t i = b0; i < b1; ++i) {
+    const Vec3 x_i = x[i];
+    Vec3 f = fc[i], t = tc[i];
+    walk_row(
+        i, [&](std::uint32_t j) { return j >= b1; },
+        [&](std::uint32_t p) {
+          if (keep) pf[p] = Vec3{};
+        },
+        [&](std::uint32_t p, std::uint32_t j) {
+          if (j >= b1) {  // a cross pair: its force as evaluated, in its place
+            const std::uint32_t c = next_cross++;
+            f += cross_f[c];
+            if constexpr (kTorques) t -= cross_ti[c];
+            if (keep) pf[p] = cross_f[c];
+            return;
+          }
+          const PairContact c = contact(i, j, p, x_i - x[j], dt_hist);
+          f += c.f.total;
+          fc[j] -= c.f.total;
+          if constexpr (kTorques) {
+            t -= c.ai * c.nxt;
+            tc[j] -= c.aj * c.nxt;
+          }
+          if (keep) pf[p] = c.f.total;
+        });
+    finish(i, f, t, dt_hist, kick, watch);
+  }
+}
+
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::pair_forces(double dt_hist) {
   const std::size_t nl = live_list.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t k = 0; k < nl; ++k) {
@@ -513,17 +644,19 @@ inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::contact(
   }
 }
 
+// Walks the listed pairs of row i in order: pass 1, branch-free, picks those that touch or
+// for whose partner j `also(j)` holds, clears the spring of those apart and calls
+// clear(p) on every pair; pass 2 calls visit(p, j) on the picked ones. Most rows hold
+// fewer than 16 pairs; longer ones go in pieces. Clearing every listed pair avoids an
+// unpredictable branch per pair.
 template <typename Law, Tangential T>
-inline void EngineFor<Law, T>::awake_row(std::size_t i, double dt_hist) {
+template <typename Also, typename Clear, typename Visit>
+inline void EngineFor<Law, T>::walk_row(std::size_t i, Also also, Clear clear, Visit visit) {
   const std::uint32_t* row = pairs.row_start.data();
   const std::uint32_t* second = pairs.second.data();
   const Vec3 x_i = x[i];
   const double ri = r[i];
-  // Pass 1, branch-free: which of i's listed pairs touch (most rows hold < 16; longer
-  // rows are done in pieces). Clearing the force of every listed pair and the spring
-  // of those apart avoids an unpredictable branch per pair.
-  std::uint32_t touching[16];
-  Vec3 fi{}, ti{};
+  std::uint32_t picked[16];
   for (std::uint32_t from = row[i]; from < row[i + 1]; from += 16) {
     const std::uint32_t to = std::min<std::uint32_t>(row[i + 1], from + 16);
     unsigned count = 0;
@@ -532,24 +665,34 @@ inline void EngineFor<Law, T>::awake_row(std::size_t i, double dt_hist) {
       const Vec3 d = x_i - x[j];
       const double rs = ri + r[j];
       const bool touch = dot(d, d) < rs * rs;
-      touching[count] = p;
-      count += touch ? 1u : 0u;
-      pf[p] = Vec3{};
+      picked[count] = p;
+      count += (touch || also(j)) ? 1u : 0u;
       if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
-      if constexpr (kTorques) ptj[p] = Vec3{};
+      clear(p);
     }
-    // Pass 2: the contact law on the touching pairs only.
-    for (unsigned k = 0; k < count; ++k) {
-      const std::uint32_t p = touching[k];
-      const PairContact c = contact(i, second[p], p, x_i - x[second[p]], dt_hist);
-      fi += c.f.total;
-      pf[p] = c.f.total;
-      if constexpr (kTorques) {
-        ti -= c.ai * c.nxt;
-        ptj[p] = -c.aj * c.nxt;
-      }
-    }
+    for (unsigned k = 0; k < count; ++k) visit(picked[k], second[picked[k]]);
   }
+}
+
+template <typename Law, Tangential T>
+inline void EngineFor<Law, T>::awake_row(std::size_t i, double dt_hist) {
+  const Vec3 x_i = x[i];
+  Vec3 fi{}, ti{};
+  walk_row(
+      i, [](std::uint32_t) { return false; },
+      [&](std::uint32_t p) {
+        pf[p] = Vec3{};
+        if constexpr (kTorques) ptj[p] = Vec3{};
+      },
+      [&](std::uint32_t p, std::uint32_t j) {
+        const PairContact c = contact(i, j, p, x_i - x[j], dt_hist);
+        fi += c.f.total;
+        pf[p] = c.f.total;
+        if constexpr (kTorques) {
+          ti -= c.ai * c.nxt;
+          ptj[p] = -c.aj * c.nxt;
+        }
+      });
   fc[i] = fi;
   tc[i] = ti;
 }
@@ -587,12 +730,6 @@ inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick) {
   const bool watch = kick && sleep.enabled;
-  if (n_asleep == 0) {
-    const std::size_t n = x.size();
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) awake_sum(i, dt_hist, kick, watch);
-    return;
-  }
   const std::size_t nl = live_list.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t k = 0; k < nl; ++k) {
@@ -604,13 +741,18 @@ void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick) {
 
 template <typename Law, Tangential T>
 inline void EngineFor<Law, T>::awake_sum(std::size_t i, double dt_hist, bool kick, bool watch) {
-  const double h = 0.5 * dt;
   Vec3 f = fc[i], t = tc[i];  // i's own pairs (pair_forces)
   for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
     const std::uint32_t p = pairs.rev_pair[k];
     f -= pf[p];
     if constexpr (kTorques) t += ptj[p];
   }
+  finish(i, f, t, dt_hist, kick, watch);
+}
+
+template <typename Law, Tangential T>
+[[gnu::always_inline]] inline void EngineFor<Law, T>::finish(std::size_t i, Vec3 f, Vec3 t, double dt_hist, bool kick, bool watch) {
+  const double h = 0.5 * dt;
   const Vec3 f_pairs = f;
   add_wall_forces<T>(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis, dt_hist,
                   f, t);
@@ -629,7 +771,22 @@ inline void EngineFor<Law, T>::awake_sum(std::size_t i, double dt_hist, bool kic
     // Quiescent: slow, and the net force small against the weight (Sleep).
     fw[i] = f - f_pairs;
     const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
-    const bool still = dot(v[i], v[i]) < speed2 && dot(w[i], w[i]) * (r[i] * r[i]) < speed2 &&
+    double spin2 = dot(w[i], w[i]);
+    if (f_pairs.x == 0.0 && f_pairs.y == 0.0 && f_pairs.z == 0.0) {
+      // Touching no other particle and one wall, a spin about the wall's normal moves no
+      // contact point, and nothing in the law damps it (no twisting resistance): a rattler
+      // spinning on the floor would stay awake for ever. That spin is not counted.
+      int touched = 0, axis = 0;
+      for (int k = 0; k < 3; ++k) {
+        double delta = 0.0, sign = 0.0;
+        if (walls.touch(k, x[i], r[i], delta, sign)) {
+          ++touched;
+          axis = k;
+        }
+      }
+      if (touched == 1) spin2 -= w[i][axis] * w[i][axis];
+    }
+    const bool still = dot(v[i], v[i]) < speed2 && spin2 * (r[i] * r[i]) < speed2 &&
                        dot(a_net, a_net) < accel2;
     quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
   }
@@ -688,8 +845,8 @@ void SolverState::image(IO& io, S& s) {
   io.sized(ns, "sleep forces", s.fc_rest, s.ext_rest, s.fw, s.load_limit2);
   io.item(s.n_asleep, s.sleep_stats, s.revision, s.held_version);
   io.item(s.pairs.first);
-  io.sized(s.pairs.first.size(), "pair list", s.pairs.second, s.xi, s.pf);
-  io.item(s.pairs.row_start, s.pairs.rev_start, s.pairs.rev_pair, s.ptj);
+  io.sized(s.pairs.first.size(), "pair list", s.pairs.second, s.xi);
+  io.item(s.pairs.row_start, s.pairs.rev_start, s.pairs.rev_pair, s.pf, s.ptj);
 }
 
 void SolverState::save(ByteWriter& o) const { image(o, *this); }
@@ -698,6 +855,7 @@ void SolverState::load(ByteReader& in) {
   image(in, *this);
   const std::size_t n = id.size();
   held_cached = ~std::uint64_t{0};
+  blocks_for = 0;
   if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
   // Every index the passes follow must stay in range: a damaged image is refused here.
   auto below = [&](const std::vector<std::uint32_t>& a, std::size_t limit) {
@@ -715,9 +873,13 @@ void SolverState::load(ByteReader& in) {
   below(pairs.rev_pair, pairs.size());
   below(live_list, n);
   below(marked, n);
-  if (pairs.row_start.size() != n + 1 || pairs.rev_start.size() != n + 1 ||
-      (n > 0 && (pairs.row_start[n] != pairs.size() || pairs.rev_start[n] != pairs.rev_pair.size())) ||
-      !(ptj.empty() || ptj.size() == pairs.size()))
+  const bool reverse = sleep.enabled;  // the reverse index is built with sleeping only
+  if (pairs.row_start.size() != n + 1 || pairs.rev_start.size() != (reverse ? n + 1 : 0) ||
+      (n > 0 && (pairs.row_start[n] != pairs.size() ||
+                 (reverse && (pairs.rev_start[n] != pairs.rev_pair.size() || pairs.rev_pair.size() != pairs.size())))) ||
+      (!reverse && !pairs.rev_pair.empty()) ||
+      !(ptj.empty() || ptj.size() == pairs.size()) || !(pf.empty() || pf.size() == pairs.size()) ||
+      (sleep.enabled && pf.size() != pairs.size()))
     throw RunError(in.what() + ": a pair list of another layout");
 }
 
@@ -994,7 +1156,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
 }
 
 namespace {
-constexpr const char* kImageTag = "cgcosim dem_core solver, layout 2";
+constexpr const char* kImageTag = "cgcosim dem_core solver, layout 3";
 }
 
 std::string Solver::save() const {

@@ -74,7 +74,10 @@ struct Removal {
 /// sets the force scale).
 struct Sleep {
   bool enabled = false;      ///< run.skip.sleep
-  /// Quiescent: speed |v| and rim speed |w| r below this [m/s] (run.skip.sleep_speed) ...
+  /// Quiescent: speed |v| and rim speed |w| r below this [m/s] (run.skip.sleep_speed); for a
+  /// particle that touches one wall and no other particle, the spin about the wall's normal
+  /// is left out of |w| (the law does not damp it: a rattler could spin on the floor for
+  /// ever) ...
   double speed = 1.0e-3;
   /// ... and the net force (contacts, walls, gravity, external) below this fraction of the
   /// particle's weight m |g| [-] (run.skip.sleep_force) ...

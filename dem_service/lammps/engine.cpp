@@ -362,7 +362,7 @@ dem::Diagnostics Engine::diagnostics() const {
     rs[k] = r_[order[k]];
   }
   dem::PairList list;
-  dem::build_pairs(grid, xs, rs, 0.0, 1, list);
+  dem::build_pairs(grid, xs, rs, 0.0, 1, false, list);
   std::size_t contacts = 0, who = 0;
   double worst = 0.0;
   for (std::size_t q = 0; q < list.size(); ++q) {

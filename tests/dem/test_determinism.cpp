@@ -68,6 +68,31 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
   EXPECT_EQ(std::memcmp(&d1, &d2, sizeof(Diagnostics)), 0);
 }
 
+TEST(Determinism, ThreadBlocksThinnerThanACellLayerGiveTheSameBits) {
+  // The force pass gives each thread a block of consecutive particles (sorted by cell)
+  // and evaluates the pairs that reach into a later block first. With 16 threads a block
+  // holds about 310 of the 5,000 grains, fewer than one layer of cells along z (the
+  // slowest index of the sort: 13 such layers of 4.4 mm cells, about 385 grains each), so
+  // a pair between two layers can reach past the next block.
+  // The sums must still come out in the one order the single thread uses.
+  const Box b = settling_box();
+  const int saved = omp_get_max_threads();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Solver s(b.params, b.particles);
+    s.advance(600);
+    return s;
+  };
+  Solver one = run(1);
+  Solver many = run(16);
+  omp_set_num_threads(saved);
+  EXPECT_GT(one.diagnostics().mean_contacts, 0.05);
+  EXPECT_TRUE(same_bits(one.positions(), many.positions()));
+  EXPECT_TRUE(same_bits(one.velocities(), many.velocities()));
+  EXPECT_TRUE(same_bits(one.angular_velocities(), many.angular_velocities()));
+  EXPECT_TRUE(same_bits(one.contact_forces(), many.contact_forces()));
+}
+
 TEST(Determinism, ReorderingStaysHiddenBehindParticleIds) {
   // Distinct radii tag the particles; after many re-sorts by cell, every by-id array
   // still belongs to the same particle: radii come back as given, and no particle jumps

@@ -285,7 +285,10 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
 TEST(Sleep, AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact) {
   // A packed bed of 340 grains of 6 mm (two layers and part of a third) in an 18 x 3.6 cm
   // box, and a 3 mm grain held above its middle by an external force equal to its weight:
-  // they fall asleep (but a rattler or two), the bed with its contact forces and springs.
+  // they fall asleep, the bed with its contact forces and springs, every grain of it: a grain
+  // still rolling off its perch at the release would wake half the bed in either run, and
+  // its path differs between them in the last bits (a neighbour-list build that the falling
+  // grain triggers lists its pairs in another order).
   // Then the small grain is let down at v0 = 1 cm/s (a linearised drag towards a gas
   // moving down at v0, relaxation time 5 ms). It lands with a peak force of about
   // v0 sqrt(k_n m) = 3 weights of a bed grain and then rests on the bed with its own
@@ -304,7 +307,7 @@ TEST(Sleep, AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact) {
     std::size_t hit = 0;       // the bed grain it landed on
     Vec3 landing;
     Tick steps = 0;            // from the release to the end
-    bool settled = false;      // all but 5 asleep before the release
+    bool settled = false;      // all asleep before the release
   };
   auto run = [&](Tick steps) {  // steps < 0: land; else the control, for `steps`
     Solver s(b.params, b.particles);
@@ -312,9 +315,9 @@ TEST(Sleep, AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact) {
     std::vector<Vec3> hold(n + 1);
     hold[drop] = {0.0, m[drop] * kG, 0.0};
     s.set_external_forces(hold);
-    const Tick limit = static_cast<Tick>(1.5 / b.params.dt);  // it takes about 0.7 s
+    const Tick limit = static_cast<Tick>(3.0 / b.params.dt);
     Outcome o;
-    o.settled = until_asleep(s, 100, limit, 5) < limit;
+    o.settled = until_asleep(s, 100, limit) < limit;
     o.x0 = s.positions();
     o.asleep0 = s.asleep();
     if (steps >= 0) {

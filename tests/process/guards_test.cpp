@@ -121,16 +121,32 @@ TEST(Guards, ABedBlownAgainstTheLidIsStoppedByTheOverlapGuard) {
 // gradient of the second half: refused at a fixed 25 ms interval (gas CFL 1.8), it runs
 // under auto with that as its longest interval, and its gradient is that of a fixed 0.5 ms
 // within 1% (the bound; a fixed bed's gradient is the steady Ergun-like drag, set
-// by the porosity, not by the step).
+// by the porosity, not by the step). Both runs start from one bed, settled first without
+// gas: a bed poured in each run packs differently in each (80 grains: porosities 0.629 and
+// 0.617 were seen), which moves the gradient by more than the bound.
 TEST(AutoInterval, ABedRefusedAtAFixedIntervalRunsUnderAutoWithTheGradientOfAShortOne) {
   const std::string sets = " --set run.duration=0.4 --set output.frame_interval=0.1";
   const Finished refused = run_command(coupler_exe() + " " + tiny_bed() + " --check" + sets + " --set coupling.interval=0.025", 30);
   ASSERT_EQ(refused.status, 2) << refused.output;
 
+  const std::string settled = fresh_dir("auto_settle");
+  const Finished poured = run_command(run_script() + " " + tiny_bed() + " --out " + settled +
+                                          " --set fluid.model=none --set run.duration=1 --set run.settle_speed=1e-3"
+                                          " --set run.settle_min_time=0.1",
+                                      120);
+  ASSERT_EQ(poured.status, 0) << poured.output;
+  // The tiny bed's scene with the settled bed in place of its fill.
+  std::string scene = read_file(tiny_bed());
+  const std::size_t from = scene.find("particles:\n"), to = scene.find("\n\n", from);
+  ASSERT_TRUE(from != std::string::npos && to != std::string::npos) << scene;
+  scene.replace(from, to - from, "particles:\n  file: " + settled + "/bed.h5");
+  const std::string bed = settled + "/tiny_bed_settled.yaml";
+  write_file(bed, scene);
+
   const std::string fine = fresh_dir("auto_ref"), automatic = fresh_dir("auto_run");
-  const Finished a = run_command(run_script() + " " + tiny_bed() + " --out " + fine + sets + " --set coupling.interval=5e-4", 300);
+  const Finished a = run_command(run_script() + " " + bed + " --out " + fine + sets + " --set coupling.interval=5e-4", 300);
   ASSERT_EQ(a.status, 0) << a.output;
-  const Finished b = run_command(run_script() + " " + tiny_bed() + " --out " + automatic + sets +
+  const Finished b = run_command(run_script() + " " + bed + " --out " + automatic + sets +
                                      " --set coupling.interval=auto --set coupling.max_interval=0.025", 300);
   ASSERT_EQ(b.status, 0) << b.output;
   const std::string sa = read_file(fine + "/summary.json"), sb = read_file(automatic + "/summary.json");
