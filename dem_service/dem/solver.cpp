@@ -214,7 +214,9 @@ struct SolverState {
   // Per listed pair.
   PairList pairs;
   std::vector<Vec3> xi;     // tangential spring, i relative to j [m]
-  // Kept only with sleeping (empty otherwise): what the held pairs and the live passes read.
+  // Kept only with sleeping (empty otherwise): what the held pairs and the live passes read,
+  // written by every live pass and, while all are awake, by the steps that look for
+  // particles to put to sleep.
   std::vector<Vec3> pf;     // force on i [N] (j gets -pf)
   std::vector<Vec3> ptj;    // torque on j [N m] (empty when no torques are summed)
 
@@ -297,7 +299,7 @@ class EngineFor final : public LawEngine {
   void start() override {
     rebuild();
     // Forces at t = 0 for the first half kick; no spring increment (no step behind).
-    forces(0.0, false);
+    forces(0.0, false, sleep.enabled);
   }
 
   void advance(Tick steps) override {
@@ -307,7 +309,7 @@ class EngineFor final : public LawEngine {
       for (Tick k = 0; k < steps; ++k) {
         ++step_now;
         if (kick_drift() > trigger) rebuild();
-        forces(dt, true);
+        forces(dt, true, false);
       }
       return;
     }
@@ -325,7 +327,9 @@ class EngineFor final : public LawEngine {
       if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
       if (n_asleep == 0) {
-        forces(dt, true);
+        // The pair forces are kept for the steps that look for particles to put to sleep
+        // (after_step, fall_asleep), which read them and hold them.
+        forces(dt, true, since_check + 1 >= check_every);
       } else {
         pair_forces(dt);
         sum_forces(dt, true);
@@ -344,10 +348,10 @@ class EngineFor final : public LawEngine {
 
   void rebuild();
   // Every particle awake: the contact forces, walls and (kick) the second half kick in one
-  // pass (step 3 above); the pair forces are stored (pf) only with sleeping.
-  void forces(double dt_hist, bool kick);
+  // pass (step 3 above); `keep`: the pair forces are stored too (pf; sleeping only).
+  void forces(double dt_hist, bool kick, bool keep);
   void cross_pair(std::size_t c, double dt_hist);
-  void fused_block(std::size_t b, double dt_hist, bool kick, bool watch);
+  void fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep);
   // Some asleep: the pair forces of the live particles stored, then summed per particle.
   void pair_forces(double dt_hist);
   void sum_forces(double dt_hist, bool kick);
@@ -527,12 +531,13 @@ void SolverState::split_blocks() {
 }
 
 template <typename Law, Tangential T>
-void EngineFor<Law, T>::forces(double dt_hist, bool kick) {
+void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep) {
   if (blocks_for != nt || blocks_build != builds) split_blocks();
   const bool watch = kick && sleep.enabled;
+  keep = keep && !pf.empty();
   const std::size_t nb = block_start.size() - 1, nc = crossing.size();
   if (nb == 1) {
-    fused_block(0, dt_hist, kick, watch);
+    fused_block(0, dt_hist, kick, watch, keep);
     return;
   }
 #pragma omp parallel num_threads(nt)
@@ -540,7 +545,7 @@ void EngineFor<Law, T>::forces(double dt_hist, bool kick) {
 #pragma omp for schedule(static)
     for (std::size_t c = 0; c < nc; ++c) cross_pair(c, dt_hist);
 #pragma omp for schedule(static, 1)
-    for (std::size_t b = 0; b < nb; ++b) fused_block(b, dt_hist, kick, watch);
+    for (std::size_t b = 0; b < nb; ++b) fused_block(b, dt_hist, kick, watch, keep);
   }
 }
 
@@ -571,9 +576,8 @@ inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
 // when its row is done (every pair (k, i) has k < i), and finish() adds its walls and
 // kicks it. No later row reads i, and no earlier one is left to read it.
 template <typename Law, Tangential T>
-void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch) {
+void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep) {
   const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
-  const bool keep = !pf.empty();
   for (std::uint32_t i = b0; i < b1; ++i) fc[i] = tc[i] = Vec3{};
   const std::size_t nc = crossing.size();
   for (std::size_t c = 0; c < nc; ++c) {
