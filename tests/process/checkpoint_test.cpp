@@ -173,9 +173,11 @@ TEST(Resume, CtrlCStopsTheRunWithACheckpointNotAtOnce) {
 TEST(Resume, TheFluidServiceInPythonResumesToo) {
   // The swap of the fluid solver (fluid_service/python/plug_flow_service.py) with
   // checkpoints: interrupted and resumed, the Python service's run matches the C++ service's
-  // uninterrupted run bit for bit.
+  // uninterrupted run bit for bit. 1.5 s of simulated time take about 3.5 s here, so the
+  // interrupt half a second after the start lands in the run (0.3 s, 0.7 s of wall time,
+  // had let an idle machine finish first).
   const std::string sets =
-      " --set fluid.model=plug_flow --set gas.inflow_velocity=2.0 --set run.duration=0.3"
+      " --set fluid.model=plug_flow --set gas.inflow_velocity=2.0 --set run.duration=1.5"
       " --set fluid.cells=[2,25,2] --set coupling.drag_law=di_felice --set output.frame_interval=0.1";
   const std::string cpp = fresh_dir("resume_plug_cpp"), py = fresh_dir("resume_plug_py");
   const std::string service = " --fluid-cmd '/usr/bin/python3 " + std::string(CGC_SOURCE_DIR) +
