@@ -247,8 +247,7 @@ void BM_Memory(benchmark::State& state) {
     b.params.threads = static_cast<int>(state.range(1));
     agitate(b.particles, 0.1);
     const double n = static_cast<double>(b.particles.size());
-    Solver s(b.params, std::move(b.particles));
-    b.particles = {};
+    Solver s(b.params, std::move(b.particles));  // the bed is freed once the solver holds it
     s.advance(100);
     const double heap = static_cast<double>(heap_bytes() - heap0);
     rusage use{};

@@ -514,7 +514,7 @@ void SolverState::split_blocks() {
   const std::size_t n = x.size(), nb = static_cast<std::size_t>(nt);
   block_start.resize(nb + 1);
   for (std::size_t b = 0; b <= nb; ++b) block_start[b] = static_cast<std::uint32_t>(n * b / nb);
-  block_cross.resize(nb + 1);
+  block_cross.resize(nb);
   crossing.clear();
   for (std::size_t b = 0; b < nb; ++b) {
     block_cross[b] = static_cast<std::uint32_t>(crossing.size());
@@ -522,7 +522,6 @@ void SolverState::split_blocks() {
     for (std::uint32_t p = pairs.row_start[block_start[b]]; p < pairs.row_start[end]; ++p)
       if (pairs.second[p] >= end) crossing.push_back(p);
   }
-  block_cross[nb] = static_cast<std::uint32_t>(crossing.size());
   cross_f.resize(crossing.size());
   cross_ti.resize(crossing.size());
   cross_tj.resize(crossing.size());
@@ -554,15 +553,13 @@ void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep) {
 template <typename Law, Tangential T>
 inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
   const std::uint32_t p = crossing[c], i = pairs.first[p], j = pairs.second[p];
-  const Vec3 d = x[i] - x[j];
-  const double rs = r[i] + r[j];
-  const bool touch = dot(d, d) < rs * rs;
+  const bool touch = touching(p);
   if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
   if (!touch) {
     cross_f[c] = cross_ti[c] = cross_tj[c] = Vec3{};
     return;
   }
-  const PairContact k = contact(i, j, p, d, dt_hist);
+  const PairContact k = contact(i, j, p, x[i] - x[j], dt_hist);
   cross_f[c] = k.f.total;
   if constexpr (kTorques) {
     cross_ti[c] = k.ai * k.nxt;
@@ -775,23 +772,28 @@ template <typename Law, Tangential T>
     // Quiescent: slow, and the net force small against the weight (Sleep).
     fw[i] = f - f_pairs;
     const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
-    double spin2 = dot(w[i], w[i]);
-    if (f_pairs.x == 0.0 && f_pairs.y == 0.0 && f_pairs.z == 0.0) {
-      // Touching no other particle and one wall, a spin about the wall's normal moves no
-      // contact point, and nothing in the law damps it (no twisting resistance): a rattler
-      // spinning on the floor would stay awake for ever. That spin is not counted.
-      int touched = 0, axis = 0;
-      for (int k = 0; k < 3; ++k) {
-        double delta = 0.0, sign = 0.0;
-        if (walls.touch(k, x[i], r[i], delta, sign)) {
-          ++touched;
-          axis = k;
+    const double r2 = r[i] * r[i];
+    bool still = dot(v[i], v[i]) < speed2 && dot(a_net, a_net) < accel2;
+    if (still && dot(w[i], w[i]) * r2 >= speed2) {
+      // Spinning too fast, unless it touches no other particle (no pair force) and one
+      // wall: a spin about the wall's normal moves no contact point, and nothing in the law
+      // damps it (no twisting resistance), so a rattler spinning on the floor would stay
+      // awake for ever. That spin is not counted. (Looked at only for the grains that are
+      // otherwise still: the walls are not tested again for every grain of a moving bed.)
+      double spin2 = dot(w[i], w[i]);
+      if (f_pairs.x == 0.0 && f_pairs.y == 0.0 && f_pairs.z == 0.0) {
+        int touched = 0, axis = 0;
+        for (int k = 0; k < 3; ++k) {
+          double delta = 0.0, sign = 0.0;
+          if (walls.touch(k, x[i], r[i], delta, sign)) {
+            ++touched;
+            axis = k;
+          }
         }
+        if (touched == 1) spin2 -= w[i][axis] * w[i][axis];
       }
-      if (touched == 1) spin2 -= w[i][axis] * w[i][axis];
+      still = spin2 * r2 < speed2;
     }
-    const bool still = dot(v[i], v[i]) < speed2 && spin2 * (r[i] * r[i]) < speed2 &&
-                       dot(a_net, a_net) < accel2;
     quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
   }
 }

@@ -42,21 +42,23 @@ Box settling_box() {
   return b;
 }
 
+// A solver on `b` advanced `steps` steps on `threads` OpenMP threads.
+Solver run_on(const Box& b, int threads, Tick steps) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Solver s(b.params, b.particles);
+  s.advance(steps);
+  omp_set_num_threads(saved);
+  return s;
+}
+
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
   // 3000 steps (0.02 s) of a dense colliding gas on a floor, with tens of neighbour-list
   // rebuilds and re-sorts. Any order-dependent sum would differ in the last bits after
   // the first contact and diverge from there.
   const Box b = settling_box();
-  const int saved = omp_get_max_threads();
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    Solver s(b.params, b.particles);
-    s.advance(3000);
-    return s;
-  };
-  Solver one = run(1);
-  Solver two = run(2);
-  omp_set_num_threads(saved);
+  Solver one = run_on(b, 1, 3000);
+  Solver two = run_on(b, 2, 3000);
   EXPECT_GT(one.neighbour_builds(), 10u);
   // Contacts exercised: ~0.09 per grain at any instant (measured), each lasting ~20
   // steps, so every grain collides several times over the run.
@@ -76,16 +78,8 @@ TEST(Determinism, ThreadBlocksThinnerThanACellLayerGiveTheSameBits) {
   // a pair between two layers can reach past the next block.
   // The sums must still come out in the one order the single thread uses.
   const Box b = settling_box();
-  const int saved = omp_get_max_threads();
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    Solver s(b.params, b.particles);
-    s.advance(600);
-    return s;
-  };
-  Solver one = run(1);
-  Solver many = run(16);
-  omp_set_num_threads(saved);
+  Solver one = run_on(b, 1, 600);
+  Solver many = run_on(b, 16, 600);
   EXPECT_GT(one.diagnostics().mean_contacts, 0.05);
   EXPECT_TRUE(same_bits(one.positions(), many.positions()));
   EXPECT_TRUE(same_bits(one.velocities(), many.velocities()));
