@@ -35,7 +35,7 @@ SetupRequest read_setup(const wire::DemSetup& d) {
   p.threads = d.threads();
   if (d.has_sleep() && d.sleep().enabled()) {
     const wire::SleepSetup& z = d.sleep();
-    p.sleep = {true, z.speed(), z.force(), z.time(), z.wake_force()};
+    p.sleep = {true, z.speed(), z.force(), z.time(), z.wake_force(), z.batch()};
   }
 
   const std::size_t n = static_cast<std::size_t>(d.radius_size());

@@ -126,13 +126,16 @@ void agitate(std::vector<Particle>& ps, double speed) {
 // velocities of 0.1 m/s rms per axis, so grains collide and the list is rebuilt often),
 // tangential (0: Table 1's friction 0.1, spinning grains; 1: no friction, run by the solver
 // without tangential history and torques, and the settled bed slumps; 2: spins frozen,
-// dem.rotation = false, run without torques).
+// dem.rotation = false, run without torques), sleep (1: run.skip.sleep on with its default
+// thresholds; on the agitated bed nothing falls asleep in the window, so 1 against 0 is
+// what the bookkeeping of sleeping costs where it saves nothing, as in a fluidised bed).
 void BM_Step(benchmark::State& state) {
   Bed b = bed(state.range(0));
   b.params.threads = static_cast<int>(state.range(1));
   if (state.range(2)) agitate(b.particles, 0.1);
   if (state.range(3) == 1) b.params.contact.friction = 0.0;
   if (state.range(3) == 2) b.params.rotation = false;
+  b.params.sleep.enabled = state.range(4) != 0;
   Solver s(b.params, b.particles);
   s.advance(50);  // warm-up: first rebuilds, page faults
   const std::size_t builds0 = s.neighbour_builds();
@@ -144,11 +147,13 @@ void BM_Step(benchmark::State& state) {
       static_cast<double>(state.iterations() * kSteps) /
       std::max<double>(1.0, static_cast<double>(s.neighbour_builds() - builds0));
   state.counters["contacts"] = s.diagnostics().mean_contacts;
+  state.counters["asleep"] = static_cast<double>(s.sleep_stats().asleep);
 }
 BENCHMARK(BM_Step)
-    ->ArgNames({"size", "threads", "agitated", "tangential"})
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0}})
-    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1, 2}})
+    ->ArgNames({"size", "threads", "agitated", "tangential", "sleep"})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0}, {0}})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1, 2}, {0}})
+    ->ArgsProduct({{0, 1}, {1, 2}, {1}, {0}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 

@@ -39,6 +39,7 @@ void dem_setup(const Scene& scene, wire::DemSetup* d) {
     sl->set_force(z.sleep_force);
     sl->set_time(z.sleep_time);
     sl->set_wake_force(z.wake_force);
+    sl->set_batch(z.sleep_batch);
   }
   const int n = static_cast<int>(scene.particles.size());
   for (auto* a : {d->mutable_position(), d->mutable_velocity(), d->mutable_angular_velocity()})

@@ -139,6 +139,7 @@ struct Scene {
       double sleep_force = 0.02;    ///< ... and this net force over the weight [-]
       double sleep_time = 5e-3;     ///< ... for this long [s]
       double wake_force = 0.01;     ///< wake when the force on it moves by this x weight [-]
+      double sleep_batch = 0.2;     ///< none sleeps before this fraction of all is quiescent [-]
       bool steady_gas = false;      ///< hold the gas while it and the bed are steady (gas_hold.hpp)
       double gas_tolerance = 1e-5;  ///< relative change per step below which the gas is steady [-]
       double gas_max_hold = 0.05;   ///< longest hold before one step is solved again [s]

@@ -146,12 +146,17 @@ void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::ve
         list.first[q] = static_cast<std::uint32_t>(i);
   }
 
-  if (!reverse) {
+  if (reverse) {
+    build_reverse(n, list);
+  } else {
     list.rev_start.clear();
     list.rev_pair.clear();
-    return;
   }
-  // Reverse index by second member (counting sort by j, stable: ascending pair index).
+}
+
+void build_reverse(std::size_t n, PairList& list) {
+  // By second member: a counting sort by j, stable, so ascending pair index within each j.
+  const std::size_t total = list.size();
   list.rev_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < total; ++p) ++list.rev_start[list.second[p] + 1];
   for (std::size_t i = 0; i < n; ++i) list.rev_start[i + 1] += list.rev_start[i];

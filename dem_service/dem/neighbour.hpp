@@ -71,4 +71,7 @@ struct PairList {
 void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::vector<double>& r,
                  double skin, int threads, bool reverse, PairList& list);
 
+/// Builds the reverse index of `list` (pairs of n particles) from its pairs.
+void build_reverse(std::size_t n, PairList& list);
+
 }  // namespace cgc::dem

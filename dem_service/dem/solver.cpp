@@ -124,6 +124,7 @@ ContactLawEntry validate(const Params& p, const std::vector<Particle>& particles
     if (!(z.time >= 0.0) || !std::isfinite(z.time)) bad("run.skip.sleep_time", "must be >= 0 s", z.time);
     if (!(z.wake_force >= 0.0) || !std::isfinite(z.wake_force))
       bad("run.skip.wake_force", "must be >= 0", z.wake_force);
+    if (!(z.batch >= 0.0 && z.batch <= 1.0)) bad("run.skip.sleep_batch", "must be in [0, 1]", z.batch);
     if (!(dot(p.gravity, p.gravity) > 0.0))
       bad("run.skip.sleep", "sleeping measures forces against the weight: it needs gravity", 0.0);
   }
@@ -210,6 +211,10 @@ struct SolverState {
   mutable std::uint64_t held_cached = ~std::uint64_t{0};
   mutable std::size_t held_contacts = 0;
   mutable double held_worst = 0.0;
+  // The last diagnostics without the elastic energy, and the revision they are of: a bed
+  // asleep throughout gives the same ones without a pass over its particles and pairs.
+  mutable std::uint64_t diag_cached = ~std::uint64_t{0};
+  mutable Diagnostics diag;
 
   // Per listed pair.
   PairList pairs;
@@ -475,7 +480,9 @@ void EngineFor<Law, T>::rebuild() {
   }
   for (std::size_t k = 0; k < n; ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
 
-  build_pairs(grid, x, r, skin, nt, sleep.enabled, pairs);
+  // The reverse index only while some particle sleeps (the passes that read it run only
+  // then); fall_asleep builds it when the first fall asleep between two rebuilds.
+  build_pairs(grid, x, r, skin, nt, held, pairs);
   const std::size_t np = pairs.size();
   xi.assign(np, Vec3{});
   if (held) {
@@ -769,8 +776,9 @@ template <typename Law, Tangential T>
   }
   w[i] += (h * inv_i[i]) * t;
   if (watch) {
-    // Quiescent: slow, and the net force small against the weight (Sleep).
-    fw[i] = f - f_pairs;
+    // Quiescent: slow, and the net force small against the weight (Sleep). The wall force
+    // is kept for a particle still at this step, the only kind that can fall asleep after
+    // it (fall_asleep; fw is read for sleeping particles only).
     const Vec3 a_net = drag ? a + (beta[i] * inv_m[i]) * (u[i] - v[i]) : a;
     const double r2 = r[i] * r[i];
     bool still = dot(v[i], v[i]) < speed2 && dot(a_net, a_net) < accel2;
@@ -794,6 +802,7 @@ template <typename Law, Tangential T>
       }
       still = spin2 * r2 < speed2;
     }
+    if (still) fw[i] = f - f_pairs;
     quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
   }
 }
@@ -860,7 +869,7 @@ void SolverState::save(ByteWriter& o) const { image(o, *this); }
 void SolverState::load(ByteReader& in) {
   image(in, *this);
   const std::size_t n = id.size();
-  held_cached = ~std::uint64_t{0};
+  held_cached = diag_cached = ~std::uint64_t{0};
   blocks_for = 0;
   if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
   // Every index the passes follow must stay in range: a damaged image is refused here.
@@ -879,8 +888,10 @@ void SolverState::load(ByteReader& in) {
   below(pairs.rev_pair, pairs.size());
   below(live_list, n);
   below(marked, n);
-  const bool reverse = sleep.enabled;  // the reverse index is built with sleeping only
-  if (pairs.row_start.size() != n + 1 || pairs.rev_start.size() != (reverse ? n + 1 : 0) ||
+  // The reverse index is built with sleeping only, and is there while some particle sleeps.
+  const bool reverse = !pairs.rev_start.empty();
+  if ((reverse && !sleep.enabled) || (n_asleep > 0 && !reverse) || pairs.row_start.size() != n + 1 ||
+      (reverse && pairs.rev_start.size() != n + 1) ||
       (n > 0 && (pairs.row_start[n] != pairs.size() ||
                  (reverse && (pairs.rev_start[n] != pairs.rev_pair.size() || pairs.rev_pair.size() != pairs.size())))) ||
       (!reverse && !pairs.rev_pair.empty()) ||
@@ -947,7 +958,10 @@ std::vector<std::uint32_t> SolverState::remove_leaving() {
 // sleeping particles it touches, as soon as its external force has moved by more than
 // wake_force of its weight, or its contact force by more than wake_force of its load (the
 // larger of its weight and the sum of its contact forces' magnitudes when it fell asleep),
-// from those it fell asleep under.
+// from those it fell asleep under. While none sleeps, the first fall asleep together, once
+// they are sleep.batch of all: with any asleep, every step takes the passes for sleepers
+// (pair_forces, sum_forces), which cost more per particle they visit than the one-pass loop
+// of an awake bed, so a few sleepers would slow a moving bed. Waiting only delays sleep.
 //
 // Why this is safe: a sleeping particle is never held against more than (sleep.force +
 // wake_force) of its weight from outside, nor against a change of its contacts above
@@ -1009,9 +1023,16 @@ void SolverState::wake_marked() {
 
 void SolverState::fall_asleep() {
   const std::size_t n = x.size();
+  if (n_asleep == 0) {
+    // The first to fall asleep go together, once they are sleep.batch of the particles.
+    std::size_t ready = 0;
+    for (std::size_t i = 0; i < n; ++i) ready += quiet[i] >= sleep_window ? 1 : 0;
+    if (ready == 0 || static_cast<double>(ready) < sleep.batch * static_cast<double>(n)) return;
+  }
   std::size_t fell = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (asleep[i] || quiet[i] < sleep_window) continue;
+    if (pairs.rev_start.size() != n + 1) build_reverse(n, pairs);
     asleep[i] = 1;
     ++fell;
     v[i] = w[i] = vp[i] = wp[i] = Vec3{};
@@ -1314,6 +1335,7 @@ std::vector<int> Solver::contact_counts() const {
 
 Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   const LawEngine& s = *impl_->engine;
+  if (!with_elastic_energy && s.diag_cached == s.revision) return s.diag;
   const int nt = thread_count(params_, n_);
   const std::size_t np = s.pairs.size(), n = s.x.size();  // the particles present
   auto pair_ratio = [&](std::size_t p) {
@@ -1387,6 +1409,10 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     d.max_overlap_particle = who == std::numeric_limits<std::size_t>::max() ? 0 : who;
   }
   d.bed_height = surface_height(s.x, s.r, s.box, 2.0 * s.r_max);
+  if (!with_elastic_energy) {
+    s.diag = d;
+    s.diag_cached = s.revision;
+  }
   return d;
 }
 

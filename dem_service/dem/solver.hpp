@@ -87,6 +87,11 @@ struct Sleep {
   /// A sleeping particle's external force may move this fraction of its weight, and its
   /// contact force this fraction of its load, before it wakes [-] (run.skip.wake_force).
   double wake_force = 0.01;
+  /// While no particle sleeps, the quiescent ones fall asleep only once they are at least
+  /// this fraction of all particles [-] (run.skip.sleep_batch; 0: any number). With some
+  /// asleep, a step takes the passes for sleepers, which cost more per particle they visit
+  /// than the one-pass loop of an awake bed: a few sleepers in a moving bed would slow it.
+  double batch = 0.2;
 };
 
 /// What sleeping saved so far (Solver::sleep_stats).

@@ -221,6 +221,37 @@ TEST(Sleep, NothingAsleepChangesNothing) {
   EXPECT_TRUE(same_bits(on.angular_velocities(), plain.angular_velocities()));
 }
 
+TEST(Sleep, TheFirstSleepersWaitUntilTheyAreABatch) {
+  // Four grains resting on the floor, far apart, and 30 grains falling from 35 to 45 cm
+  // (0.27 s to reach it): 4 of 34 are quiescent, under the batch of 0.2, so none sleeps
+  // while the rest fall and the run is bit-identical to one without sleeping. With a batch
+  // of 0 the four sleep once the window (5 ms) has passed.
+  Params p;
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {0.1, 0.5, 0.1};
+  p.sleep.enabled = true;
+  std::vector<Particle> ps;
+  for (int k = 0; k < 4; ++k) ps.push_back(particle({0.02 + 0.02 * k, 3e-3, 0.05}));
+  for (int i = 0; i < 30; ++i)
+    ps.push_back(particle({0.015 + 0.014 * (i % 6), 0.35 + 0.02 * (i / 6), 0.03 + 0.008 * (i % 5)}));
+  p.dt = default_time_step(p, ps);
+  ASSERT_DOUBLE_EQ(p.sleep.batch, 0.2);
+  Params off = p, eager = p;
+  off.sleep.enabled = false;
+  eager.sleep.batch = 0.0;
+  Solver s(p, ps), plain(off, ps), first(eager, ps);
+  const Tick steps = static_cast<Tick>(0.05 / p.dt);  // 10 windows, before any lands
+  s.advance(steps);
+  plain.advance(steps);
+  first.advance(steps);
+  EXPECT_EQ(s.sleep_stats().sleeps, 0u);
+  EXPECT_TRUE(same_bits(s.positions(), plain.positions()));
+  EXPECT_TRUE(same_bits(s.velocities(), plain.velocities()));
+  EXPECT_EQ(first.sleep_stats().sleeps, 4u);
+  const std::vector<bool> asleep = first.asleep();
+  for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(asleep[i], i < 4) << i;
+}
+
 TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   // 2,304 grains (above the solver's threshold for threads) stacked four high on a
   // lattice of touching spheres, falling asleep as they compress under gravity (the

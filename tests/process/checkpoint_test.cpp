@@ -34,7 +34,10 @@ std::string compare(const std::string& a, const std::string& b) {
 // The tiny poured bed of tests/process/tiny_bed.yaml with gas, 0.6 s: it settles, and in the
 // second variant falls asleep, so that the DEM answers with the particles that moved only and
 // the gas is held steady (the coupler's partial re-mapping and kept forces cross the
-// checkpoint too). Checkpoints every 0.05 s.
+// checkpoint too); its loose thresholds (20 and 15 times the defaults) make it sleep early,
+// each grain as it is ready (run.skip.sleep_batch 0: in batches of a fifth, stopped at once
+// at up to 2 cm/s, the 80 grains jolt each other awake for most of the run). Checkpoints
+// every 0.05 s.
 // The third variant has a gas grid of 110,592 cells, whose image (4.5 MB) travels in two
 // parts, 0.012 s with checkpoints every 0.002 s.
 struct Case {
@@ -48,7 +51,8 @@ const Case kCases[] = {
     {"asleep",
      " --set run.duration=0.6 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05"
      " --set run.skip.sleep=true --set run.skip.steady_gas=true --set run.skip.sleep_speed=0.02"
-     " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2",
+     " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2"
+     " --set run.skip.sleep_batch=0",
      "checkpoint at t = 0.3"},
     {"fine_gas",
      " --set run.duration=0.012 --set run.checkpoint_interval=0.002 --set output.frame_interval=0.004"
