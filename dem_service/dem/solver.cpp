@@ -335,6 +335,9 @@ class EngineFor final : public LawEngine {
         // The pair forces are kept for the steps that look for particles to put to sleep
         // (after_step, fall_asleep), which read them and hold them.
         forces(dt, true, since_check + 1 >= check_every);
+      } else if (2 * live_list.size() > n) {
+        // Most particles live: every row in one pass costs less than the live ones in two.
+        forces(dt, true, true);
       } else {
         pair_forces(dt);
         sum_forces(dt, true);
@@ -352,12 +355,17 @@ class EngineFor final : public LawEngine {
   std::vector<typename Law::Pair> pc;  // the law's constants of each listed pair
 
   void rebuild();
-  // Every particle awake: the contact forces, walls and (kick) the second half kick in one
-  // pass (step 3 above); `keep`: the pair forces are stored too (pf; sleeping only).
+  // The contact forces, walls and (kick) the second half kick in one pass (step 3 above);
+  // `keep`: the pair forces are stored too (pf; sleeping only). With some particles asleep
+  // (Sleepers), every row is walked: held pairs add their held force, a sleeping particle's
+  // sum is its wake test (as asleep_sum), and every other pair force is stored.
   void forces(double dt_hist, bool kick, bool keep);
+  template <bool Sleepers>
   void cross_pair(std::size_t c, double dt_hist);
+  template <bool Sleepers>
   void fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep);
-  // Some asleep: the pair forces of the live particles stored, then summed per particle.
+  // Some asleep and few live: the pair forces of the live particles stored, then summed per
+  // particle.
   void pair_forces(double dt_hist);
   void sum_forces(double dt_hist, bool kick);
   // The contact of listed pair p = (i, j) that touches, d = x_i - x_j: the law's force on i,
@@ -542,24 +550,40 @@ void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep) {
   const bool watch = kick && sleep.enabled;
   keep = keep && !pf.empty();
   const std::size_t nb = block_start.size() - 1, nc = crossing.size();
-  if (nb == 1) {
-    fused_block(0, dt_hist, kick, watch, keep);
-    return;
-  }
+  auto pass = [&]<bool Sleepers>() {
+    if (nb == 1) {
+      fused_block<Sleepers>(0, dt_hist, kick, watch, keep);
+      return;
+    }
 #pragma omp parallel num_threads(nt)
-  {
+    {
 #pragma omp for schedule(static)
-    for (std::size_t c = 0; c < nc; ++c) cross_pair(c, dt_hist);
+      for (std::size_t c = 0; c < nc; ++c) cross_pair<Sleepers>(c, dt_hist);
 #pragma omp for schedule(static, 1)
-    for (std::size_t b = 0; b < nb; ++b) fused_block(b, dt_hist, kick, watch, keep);
+      for (std::size_t b = 0; b < nb; ++b) fused_block<Sleepers>(b, dt_hist, kick, watch, keep);
+    }
+  };
+  if (n_asleep == 0) {
+    pass.template operator()<false>();
+  } else {
+    keep = true;  // a pair may be held from the next step on
+    pass.template operator()<true>();
   }
 }
 
 // A pair whose second particle lies in a later block: evaluated before the blocks, as the
 // fused pass would (both particles before their kick).
 template <typename Law, Tangential T>
+template <bool Sleepers>
 inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
   const std::uint32_t p = crossing[c], i = pairs.first[p], j = pairs.second[p];
+  if constexpr (Sleepers) {
+    if (asleep[i] && asleep[j]) {  // held: its force as it was, no torque (both held)
+      cross_f[c] = pf[p];
+      cross_ti[c] = cross_tj[c] = Vec3{};
+      return;
+    }
+  }
   const bool touch = touching(p);
   if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
   if (!touch) {
@@ -579,25 +603,35 @@ inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
 // evaluated, the others evaluated now and taken off j's sum), so that i's sum is whole
 // when its row is done (every pair (k, i) has k < i), and finish() adds its walls and
 // kicks it. No later row reads i, and no earlier one is left to read it.
+// With Sleepers: a sleeping particle's torque is held (not summed, tc kept), a pair of two
+// sleeping ones adds its held force, and a sleeping particle ends with its wake test.
 template <typename Law, Tangential T>
+template <bool Sleepers>
 void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep) {
+  auto held = [&](std::uint32_t i) { return Sleepers && asleep[i]; };
   const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
-  for (std::uint32_t i = b0; i < b1; ++i) fc[i] = tc[i] = Vec3{};
+  for (std::uint32_t i = b0; i < b1; ++i) {
+    fc[i] = Vec3{};
+    if (!held(i)) tc[i] = Vec3{};
+  }
   const std::size_t nc = crossing.size();
   for (std::size_t c = 0; c < nc; ++c) {
     const std::uint32_t j = pairs.second[crossing[c]];
     if (j < b0 || j >= b1) continue;
     fc[j] -= cross_f[c];
-    if constexpr (kTorques) tc[j] -= cross_tj[c];
+    if constexpr (kTorques) {
+      if (!held(j)) tc[j] -= cross_tj[c];
+    }
   }
   std::uint32_t next_cross = block_cross[b];
   for (std::uint32_t i = b0; i < b1; ++i) {
     const Vec3 x_i = x[i];
+    const bool held_i = held(i);
     Vec3 f = fc[i], t = tc[i];
     walk_row(
         i, [&](std::uint32_t j) { return j >= b1; },
         [&](std::uint32_t p) {
-          if (keep) pf[p] = Vec3{};
+          if (keep && !(held_i && asleep[pairs.second[p]])) pf[p] = Vec3{};
         },
         [&](std::uint32_t p, std::uint32_t j) {
           if (j >= b1) {  // a cross pair: its force as evaluated, in its place
@@ -607,15 +641,25 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
             if (keep) pf[p] = cross_f[c];
             return;
           }
+          if (held_i && asleep[j]) {  // held
+            f += pf[p];
+            fc[j] -= pf[p];
+            return;
+          }
           const PairContact c = contact(i, j, p, x_i - x[j], dt_hist);
           f += c.f.total;
           fc[j] -= c.f.total;
           if constexpr (kTorques) {
             t -= c.ai * c.nxt;
-            tc[j] -= c.aj * c.nxt;
+            if (!held(j)) tc[j] -= c.aj * c.nxt;
           }
           if (keep) pf[p] = c.f.total;
         });
+    if (held_i) {
+      fc[i] = f + fw[i];
+      wake[i] = live[i] && force_moved(i) ? 1 : 0;
+      continue;
+    }
     finish(i, f, t, dt_hist, kick, watch);
   }
 }
