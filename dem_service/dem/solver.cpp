@@ -30,9 +30,11 @@
 // and the tangential history with them at zero friction, where the Coulomb bound is zero.
 //
 // Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
-// skipped by every pass; while none sleeps, every pass is the one described above. While
-// some sleep, the pairs' forces are stored (pf, ptj) and summed per particle in a second
-// pass over the live particles (pair_forces, sum_forces).
+// not integrated; while none sleeps, every pass is the one described above. While some
+// sleep, every pair force is stored (pf) for the pairs that may be held next; with more
+// than half of the particles live, step 3 walks every row as above (a pair of two sleeping
+// particles adding its held force); with fewer, the live particles' pair forces (pf, ptj)
+// are summed per particle in a second pass over them (pair_forces, sum_forces).
 #include "dem/solver.hpp"
 
 #include <omp.h>
