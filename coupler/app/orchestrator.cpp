@@ -221,7 +221,7 @@ int Orchestrator::run() {
   RunReport report;
   try {
     if (resume_) {
-      recorder_.resume(resume_->output, resume_->frames);
+      recorder_.resume(resume_->output, resume_->frames, resume_->tick);
       report.resumed_from = static_cast<double>(resume_->tick) * resume_->time_step;
     } else {
       recorder_.start();

@@ -88,8 +88,10 @@ void Recorder::start() {
   run_->flush();  // a readable file from the start, whatever fails later
 }
 
-void Recorder::resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames) {
+void Recorder::resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames,
+                      Tick from) {
   start_ = last_progress_ = Clock::now();
+  first_tick_ = from;
   write_running();
   run_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5", at);
   run_->set_attribute("scene", scene_.text);  // the resumed run's (run.duration may differ)
@@ -257,7 +259,8 @@ void Recorder::progress(const CouplerState& s, bool final) {
   last_progress_ = now;
   const double wall = since(start_);
   const double t = time_.seconds(s.tick), t_end = time_.seconds(end_tick_);
-  const double rate = wall > 0 ? static_cast<double>(s.tick) / wall : 0.0;
+  // The steps of this process only: a resumed run's wall clock starts at its checkpoint.
+  const double rate = wall > 0 ? static_cast<double>(s.tick - first_tick_) / wall : 0.0;
   const double eta = rate > 0 ? static_cast<double>(end_tick_ - s.tick) / rate : 0.0;
   char line[240];
   const int used = std::snprintf(line, sizeof line,
@@ -324,7 +327,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   j["drag_law"] = scene_.coupling.drag_law;
   j["gas"] = {{"density", scene_.gas.density}, {"viscosity", scene_.gas.viscosity}};
   j["gravity"] = vec(scene_.dem.gravity);
-  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(s.tick) * n / wall : 0.0;
+  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(s.tick - first_tick_) * n / wall : 0.0;
   j["bed_height"] = p.bed_height;
   j["bulk_packing_fraction"] = p.bulk_packing_fraction;
   j["mean_contacts"] = p.mean_contacts;

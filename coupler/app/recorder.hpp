@@ -42,8 +42,9 @@ class Recorder {
   /// "running", and starts the clock.
   void start();
   /// As start(), for a resumed run: takes up run.h5 where `at` says (cutting off what the
-  /// stopped run wrote after its checkpoint) with the frames `frames`.
-  void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames);
+  /// stopped run wrote after its checkpoint) with the frames `frames`; `from` is the step of
+  /// the checkpoint, where this process's rates and ETA count from.
+  void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames, Tick from);
   /// Throws RunError unless the disk has room for a checkpoint of `bytes`.
   void check_room_for_checkpoint(double bytes) const { check_space(out_dir_ + "/checkpoint.h5", 2.0 * bytes + 65536.0); }
   /// Flushes run.h5 and says where it stands (for a checkpoint).
@@ -76,6 +77,7 @@ class Recorder {
   Grid grid_;
   TimeBase time_;
   Tick end_tick_ = 0;
+  Tick first_tick_ = 0;  ///< the step this process started from (a resumed run's checkpoint)
   std::unique_ptr<plumbing::RunFile> run_;
   std::vector<plumbing::XdmfFrame> frames_;  ///< those in run.h5, for run.xdmf
   void write_index() const;  ///< run.xdmf for frames_

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <thread>
 
@@ -122,6 +123,17 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
       if (time[k] <= resumed_at + 1e-12) at_checkpoint = removed[k];
     EXPECT_GT(at_checkpoint, 0.0);
     EXPECT_GT(removed.back(), at_checkpoint);
+  }
+  if (std::string(c.name) == "poured") {
+    // The resumed process's rate counts its own steps, from the checkpoint, over its own
+    // wall time (it counted every step from t = 0 before).
+    const std::string s = read_file(cut + "/summary.json");
+    const double own = json_number(s, "dem_steps") -
+                       std::round(json_number(s, "resumed_from_time") / json_number(s, "dem_time_step"));
+    ASSERT_GT(own, 0.0) << s;
+    EXPECT_LT(own, json_number(s, "dem_steps")) << s;
+    EXPECT_NEAR(json_number(s, "particle_steps_per_second") * json_number(s, "wall_seconds") /
+                    (own * json_number(s, "particles")), 1.0, 1e-9) << s;
   }
   if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
     const std::string s = read_file(cut + "/summary.json");
