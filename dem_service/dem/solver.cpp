@@ -258,6 +258,12 @@ struct SolverState {
     const Vec3 dc = fc[i] - fc_rest[i];
     return dot(de, de) > wake2 * m[i] * m[i] || dot(dc, dc) > load_limit2[i];
   }
+  // A sleeping particle's step, its pair forces summed (f): its force now (with its held
+  // wall force), marked to wake when that has moved (only a live one's can).
+  void hold(std::size_t i, const Vec3& f) {
+    fc[i] = f + fw[i];
+    wake[i] = live[i] && force_moved(i) ? 1 : 0;
+  }
   void wake_on_forces();
   void wake_marked();
   void fall_asleep();
@@ -658,8 +664,7 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
           if (keep) pf[p] = c.f.total;
         });
     if (held_i) {
-      fc[i] = f + fw[i];
-      wake[i] = live[i] && force_moved(i) ? 1 : 0;
+      hold(i, f);
       continue;
     }
     finish(i, f, t, dt_hist, kick, watch);
@@ -860,8 +865,7 @@ template <typename Law, Tangential T>
 inline void EngineFor<Law, T>::asleep_sum(std::size_t i) {
   Vec3 f = fc[i];
   for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) f -= pf[pairs.rev_pair[k]];
-  fc[i] = f + fw[i];
-  wake[i] = force_moved(i) ? 1 : 0;
+  hold(i, f);
 }
 
 template <typename Law, Tangential T>
@@ -1074,11 +1078,12 @@ void SolverState::fall_asleep() {
     std::size_t ready = 0;
     for (std::size_t i = 0; i < n; ++i) ready += quiet[i] >= sleep_window ? 1 : 0;
     if (ready == 0 || static_cast<double>(ready) < sleep.batch * static_cast<double>(n)) return;
+    // Built at a rebuild only while some sleep (and kept by then): the first need it now.
+    if (pairs.rev_start.size() != n + 1) build_reverse(n, pairs);
   }
   std::size_t fell = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (asleep[i] || quiet[i] < sleep_window) continue;
-    if (pairs.rev_start.size() != n + 1) build_reverse(n, pairs);
     asleep[i] = 1;
     ++fell;
     v[i] = w[i] = vp[i] = wp[i] = Vec3{};
