@@ -145,6 +145,26 @@ TEST_P(CouplerFault, ServicesExitByThemselvesWithinTheBound) {
   EXPECT_EQ(coupler.wait(10.0), 128 + SIGKILL);
 }
 
+// scripts/run while it handles a service's exit: it gives the coupler time to notice, and
+// the coupler dies meanwhile. Bash reaps the coupler by itself then, and `wait -n` answered
+// "no such job" for it at once and for ever: scripts/run spun and never ended (seen as the
+// checkpoint test's killed run hanging on a loaded machine). The coupler is stopped first
+// so that it cannot notice the lost service and end the run the usual way.
+TEST(ScriptsRun, ACouplerThatDiesWhileAServiceExitIsHandledEndsTheRun) {
+  const std::string dir = fresh_dir("coupler_dies_late");
+  BackgroundRun run(scene_path("falling_particle.yaml") + " --out " + dir + " --set run.duration=1000",
+                    dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "fluid_service (", 60)) << read_file(dir + "/run.out");
+  ASSERT_TRUE(wait_for_text(dir + "/coupler.log", "dem_service (", 60)) << read_file(dir + "/run.out");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const pid_t coupler = read_pid(dir + "/coupler.pid"), dem = read_pid(dir + "/dem.pid");
+  ASSERT_EQ(kill(coupler, SIGSTOP), 0);
+  ASSERT_EQ(kill(dem, SIGKILL), 0);  // scripts/run reports it and waits for the coupler
+  ASSERT_TRUE(wait_for_text(dir + "/run.out", "dem_service exited", 10)) << read_file(dir + "/run.out");
+  ASSERT_EQ(kill(coupler, SIGKILL), 0);  // the fluid service then leaves by itself
+  EXPECT_EQ(run.wait(30.0), 128 + SIGKILL) << read_file(dir + "/run.out");
+}
+
 INSTANTIATE_TEST_SUITE_P(Coupler, CouplerFault, testing::Values(SIGKILL, SIGSTOP),
                          [](const testing::TestParamInfo<int>& i) {
                            return std::string(i.param == SIGKILL ? "dies" : "is_stopped");
