@@ -29,6 +29,11 @@ constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.
 constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
+/// `c ? a : b`, component by component: written so that a loop over many contacts keeps
+/// no branch (the compiler makes it a blend) and vectorises.
+constexpr Vec3 select(bool c, const Vec3& a, const Vec3& b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 /// Every component finite (no NaN, no infinity).
 inline bool finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }

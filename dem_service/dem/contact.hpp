@@ -34,7 +34,11 @@
 //       reset to zero when the bodies part; the law advances it and may reset it (sliding).
 //       The contact point is mid-overlap; the solver derives the torques from the
 //       returned tangential part. Called once per touching pair or wall per step, from
-//       several threads at once: it must not write anything but `xi`.
+//       several threads at once: it must not write anything but `xi`. The solver calls it
+//       in a loop over a batch of pairs (solver.cpp, PairBatch), which the compiler
+//       vectorises only if the kernel has no branch: compute each alternative and pick
+//       with ternaries or select() (core/vec3.hpp). A law with branches gives the same
+//       results, one contact at a time.
 //
 //   ContactForce frictionless_force(const Pair& pair, const Vec3& n, double delta,
 //                                   const Vec3& v_rel) const;            (optional)

@@ -93,6 +93,9 @@ struct LinearSpringDashpot {
   /// to the spring length that gives the bound (sliding).
   ContactForce force(const Pair& pair, const Vec3& n, double delta, const Vec3& v_rel,
                      const Vec3& v_move, Vec3& xi, double dt_hist) const {
+    // Without a branch, so that the solver's loop over a batch of contacts vectorises:
+    // every alternative is computed and the right one selected (the others may be NaN or
+    // infinite; they are dropped). The values are those of the branches they replace.
     const double c_n = pair.c_n;
     const double vn = dot(v_rel, n);
     const double fn = normal(pair, delta, vn);  // > 0 repulsive
@@ -101,31 +104,31 @@ struct LinearSpringDashpot {
     // Turn the stored spring into the current tangent plane, keeping its length: project,
     // then rescale by 1 / sqrt(1 - q), q = (xi . n)^2 / |xi|^2. A contact turns by
     // ~1e-4 rad a step, so q ~ 1e-8: there the series 1 + q/2 + 3q^2/8 is exact to
-    // round-off (next term 5q^3/16 < 3e-16 for q < 1e-5) and saves a square root.
+    // round-off (next term 5q^3/16 < 3e-16 for q < 1e-5). A zero spring stays as it is.
     const double xi2_old = dot(xi, xi);
-    if (xi2_old > 0.0) {
-      const double xn = dot(xi, n);
-      xi -= xn * n;
-      const double q = xn * xn / xi2_old;
-      if (q < 1e-5) {
-        xi *= 1.0 + q * (0.5 + 0.375 * q);
-      } else {
-        const double xi2_new = dot(xi, xi);
-        if (xi2_new > 0.0) xi *= std::sqrt(xi2_old / xi2_new);
-      }
-    }
+    const double xn = dot(xi, n);
+    const Vec3 projected = xi - xn * n;
+    const double q = xn * xn / xi2_old;
+    const double xi2_new = dot(projected, projected);
+    const double series = 1.0 + q * (0.5 + 0.375 * q), root = std::sqrt(xi2_old / xi2_new);
+    const double rescale = q < 1e-5 ? series : (xi2_new > 0.0 ? root : 1.0);
+    xi = select(xi2_old > 0.0, projected * rescale, xi);
     xi += (v_move - dot(v_move, n) * n) * dt_hist;
 
     const double c_t = c_t_ratio * c_n;
-    Vec3 ft = -k_t * xi - c_t * vt;
-    const double ft2 = dot(ft, ft);
+    const Vec3 trial = -k_t * xi - c_t * vt;
+    const double ft2 = dot(trial, trial);
     const double limit = mu * std::fabs(fn);
-    if (ft2 > limit * limit) {
-      // Sliding: Coulomb bound, spring reset so that it alone (with the dashpot) gives it.
-      ft *= limit / std::sqrt(ft2);
-      xi = (ft + c_t * vt) * (-1.0 / k_t);
-    }
-    return {fn * n + ft, ft};
+    // Sliding: the Coulomb bound, the spring reset so that it alone (with the dashpot)
+    // gives it.
+    const bool sliding = ft2 > limit * limit;
+    const Vec3 bound = trial * (limit / std::sqrt(ft2));
+    const Vec3 ft = select(sliding, bound, trial);
+    xi = select(sliding, (bound + c_t * vt) * (-1.0 / k_t), xi);
+    ContactForce out;  // the tangential part copied by component: GCC 12 vectorises no loop
+    out.total = fn * n + ft;  // over contacts through the copy of a whole Vec3 here
+    out.tangential.x = ft.x, out.tangential.y = ft.y, out.tangential.z = ft.z;
+    return out;
   }
 
   /// The force on body i without friction (mu = 0; contact.hpp): the normal spring-dashpot

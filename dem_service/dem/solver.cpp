@@ -13,6 +13,13 @@
 // second in, by pair index, then its own, by pair index, then its walls. Results are
 // therefore bit-identical for any number of threads (DESIGN.md, Conventions), and no force
 // is stored per pair.
+//   Within a block the rows go in batches of consecutive rows (PairBatch, batched_rows):
+// their touching pairs are gathered into one array per component and the contact kernel
+// runs over them in one loop that the compiler vectorises (four contacts at once with
+// AVX2, two with SSE2; the law is written without branches for it), and then each row
+// sums its pairs in order and is kicked. The kernel does the same IEEE operations on each
+// contact as the scalar code (no FMA, no reassociation), so the results are the same bits
+// whichever the vector width.
 //
 // The dashpots see a predicted full-step velocity v(t+dt) ~ v(t+dt/2) + dt/2 a(t)
 // (Groot & Warren 1997, J. Chem. Phys. 107:4423, lambda = 1/2) rather than the half-step
@@ -300,6 +307,30 @@ struct LawEngine : SolverState {
 
 namespace {
 
+// The touching pairs of a few consecutive rows, laid out for the contact kernel: one array
+// per component, so that the loop over them is vectorised (the compiler evaluates two or
+// four contacts at once). Each listed pair of the rows is an entry, in row and pair order;
+// an entry that touches is a slot of the batch, a cross pair (its force evaluated before
+// the blocks) is marked kCross. A batch lives on the stack of one call; only the law's
+// per-pair constants (pc) are initialised there.
+template <typename Pair>
+struct PairBatch {
+  static constexpr std::uint32_t kSize = 128;  // listed pairs of the rows at most
+  static constexpr std::uint32_t kCross = ~0u;
+  // Entries.
+  std::uint32_t pair[kSize], first[kSize], second[kSize], slot[kSize];
+  // Slots: in (and the spring, in and out).
+  double dx[kSize], dy[kSize], dz[kSize], ri[kSize], rj[kSize];
+  double dvpx[kSize], dvpy[kSize], dvpz[kSize];
+  double wpix[kSize], wpiy[kSize], wpiz[kSize], wpjx[kSize], wpjy[kSize], wpjz[kSize];
+  double dvx[kSize], dvy[kSize], dvz[kSize];
+  double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
+  double xix[kSize], xiy[kSize], xiz[kSize];
+  Pair pc[kSize];
+  // Slots: out.
+  double fx[kSize], fy[kSize], fz[kSize], nxtx[kSize], nxty[kSize], nxtz[kSize], ai[kSize], aj[kSize];
+};
+
 // The solver for the contact law `Law` (contact.hpp), assembling the tangential part T.
 template <typename Law, Tangential T>
 class EngineFor final : public LawEngine {
@@ -384,6 +415,19 @@ class EngineFor final : public LawEngine {
     double ai, aj;
   };
   PairContact contact(std::size_t i, std::uint32_t j, std::uint32_t p, const Vec3& d, double dt_hist);
+  // What contact() computes, from the two bodies' values alone (the relative velocities
+  // dvp = vp_i - vp_j and dv = v_i - v_j): the one kernel of every pass, scalar or batched.
+  static PairContact pair_contact(const Law& law, const typename Law::Pair& pair, const Vec3& d, double ri,
+                                  double rj, const Vec3& dvp, const Vec3& wpi, const Vec3& wpj, const Vec3& dv,
+                                  const Vec3& wi, const Vec3& wj, Vec3& xi, double dt_hist);
+  // Rows [i0, i1) of a block without sleepers, whose listed pairs fit in one PairBatch:
+  // their touching pairs evaluated as one batch, then each row summed and finished.
+  static void batch_kernel(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist);
+  static void evaluate_batch(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist);
+  static void evaluate_batch_avx2(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
+                                  double dt_hist);
+  void batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1, std::uint32_t& next_cross,
+                    double dt_hist, bool kick, bool watch, bool keep);
   template <typename Also, typename Clear, typename Visit>
   void walk_row(std::size_t i, Also also, Clear clear, Visit visit);
   // One particle's part of pair_forces and sum_forces, awake or asleep (Sleep section).
@@ -633,6 +677,18 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
   }
   std::uint32_t next_cross = block_cross[b];
   for (std::uint32_t i = b0; i < b1; ++i) {
+    if constexpr (!Sleepers) {
+      // The rows from i whose listed pairs fit in a batch (and as many rows at most); a row
+      // longer than a batch alone is walked as below.
+      constexpr std::uint32_t kSize = PairBatch<typename Law::Pair>::kSize;
+      std::uint32_t i1 = i;
+      while (i1 < b1 && i1 - i < kSize && pairs.row_start[i1 + 1] - pairs.row_start[i] <= kSize) ++i1;
+      if (i1 > i) {
+        batched_rows(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
+        i = i1 - 1;
+        continue;
+      }
+    }
     const Vec3 x_i = x[i];
     const bool held_i = held(i);
     Vec3 f = fc[i], t = tc[i];
@@ -671,6 +727,122 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
   }
 }
 
+// The contact kernel over the slots of a batch (batched_rows): one loop, vectorised.
+template <typename Law, Tangential T>
+[[gnu::always_inline]] inline void EngineFor<Law, T>::batch_kernel(const Law& lw, PairBatch<typename Law::Pair>& bt,
+                                                                   std::uint32_t n_b, double dt_hist) {
+  for (std::uint32_t k = 0; k < n_b; ++k) {
+    Vec3 xk{bt.xix[k], bt.xiy[k], bt.xiz[k]};
+    const PairContact c = pair_contact(
+        lw, bt.pc[k], Vec3{bt.dx[k], bt.dy[k], bt.dz[k]}, bt.ri[k], bt.rj[k],
+        Vec3{bt.dvpx[k], bt.dvpy[k], bt.dvpz[k]}, Vec3{bt.wpix[k], bt.wpiy[k], bt.wpiz[k]},
+        Vec3{bt.wpjx[k], bt.wpjy[k], bt.wpjz[k]}, Vec3{bt.dvx[k], bt.dvy[k], bt.dvz[k]},
+        Vec3{bt.wix[k], bt.wiy[k], bt.wiz[k]}, Vec3{bt.wjx[k], bt.wjy[k], bt.wjz[k]}, xk, dt_hist);
+    bt.fx[k] = c.f.total.x, bt.fy[k] = c.f.total.y, bt.fz[k] = c.f.total.z;
+    if constexpr (kTorques) {
+      bt.nxtx[k] = c.nxt.x, bt.nxty[k] = c.nxt.y, bt.nxtz[k] = c.nxt.z;
+      bt.ai[k] = c.ai, bt.aj[k] = c.aj;
+    }
+    if constexpr (kFriction) bt.xix[k] = xk.x, bt.xiy[k] = xk.y, bt.xiz[k] = xk.z;
+  }
+}
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::evaluate_batch(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
+                                       double dt_hist) {
+  batch_kernel(lw, bt, n_b, dt_hist);
+}
+template <typename Law, Tangential T>
+[[gnu::target("avx2")]] void EngineFor<Law, T>::evaluate_batch_avx2(const Law& lw, PairBatch<typename Law::Pair>& bt,
+                                                                      std::uint32_t n_b, double dt_hist) {
+  batch_kernel(lw, bt, n_b, dt_hist);
+}
+
+// Rows [i0, i1) of a block (no sleepers), as fused_block walks them one by one, with the
+// same operations in the same order: first every listed pair of the rows is tested
+// (walk_row's first pass), then the touching ones are gathered and evaluated together,
+// then each row in turn sums its pairs in order and is finished. Evaluating the rows'
+// contacts before any of them is kicked changes nothing: a pair (i, j) has j > i, and j
+// is kicked after i's row.
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1,
+                                     std::uint32_t& next_cross, double dt_hist, bool kick, bool watch,
+                                     bool keep) {
+  using Batch = PairBatch<typename Law::Pair>;
+  Batch bt;
+  const std::uint32_t* row = pairs.row_start.data();
+  const std::uint32_t* second = pairs.second.data();
+  std::uint32_t row_end[Batch::kSize];
+  std::uint32_t n_e = 0, n_b = 0;
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    const Vec3 x_i = x[i];
+    const double ri = r[i];
+    for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
+      const std::uint32_t j = second[p];
+      const Vec3 d = x_i - x[j];
+      const double rs = ri + r[j];
+      const bool touch = dot(d, d) < rs * rs, crossing_pair = j >= b1;
+      bt.pair[n_e] = p;
+      bt.first[n_e] = i;
+      bt.second[n_e] = j;
+      bt.slot[n_e] = crossing_pair ? Batch::kCross : n_b;
+      n_e += (touch || crossing_pair) ? 1u : 0u;
+      n_b += (touch && !crossing_pair) ? 1u : 0u;
+      if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
+      if (keep) pf[p] = Vec3{};
+    }
+    row_end[i - i0] = n_e;
+  }
+  for (std::uint32_t e = 0; e < n_e; ++e) {
+    const std::uint32_t k = bt.slot[e];
+    if (k == Batch::kCross) continue;
+    const std::uint32_t i = bt.first[e], j = bt.second[e], p = bt.pair[e];
+    const Vec3 d = x[i] - x[j], dvp = vp[i] - vp[j];
+    bt.dx[k] = d.x, bt.dy[k] = d.y, bt.dz[k] = d.z;
+    bt.ri[k] = r[i], bt.rj[k] = r[j];
+    bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
+    bt.wpix[k] = wp[i].x, bt.wpiy[k] = wp[i].y, bt.wpiz[k] = wp[i].z;
+    bt.wpjx[k] = wp[j].x, bt.wpjy[k] = wp[j].y, bt.wpjz[k] = wp[j].z;
+    bt.pc[k] = pc[p];
+    if constexpr (kFriction) {
+      const Vec3 dv = v[i] - v[j];
+      bt.dvx[k] = dv.x, bt.dvy[k] = dv.y, bt.dvz[k] = dv.z;
+      bt.wix[k] = w[i].x, bt.wiy[k] = w[i].y, bt.wiz[k] = w[i].z;
+      bt.wjx[k] = w[j].x, bt.wjy[k] = w[j].y, bt.wjz[k] = w[j].z;
+      bt.xix[k] = xi[p].x, bt.xiy[k] = xi[p].y, bt.xiz[k] = xi[p].z;
+    }
+  }
+  // Four contacts at once where the processor has AVX2 (without FMA, so the results are
+  // the same bits as the two at once of SSE2), else two.
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) evaluate_batch_avx2(law, bt, n_b, dt_hist);
+  else evaluate_batch(law, bt, n_b, dt_hist);
+  std::uint32_t e = 0;
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    Vec3 f = fc[i], t = tc[i];
+    for (; e < row_end[i - i0]; ++e) {
+      const std::uint32_t k = bt.slot[e], p = bt.pair[e], j = bt.second[e];
+      if (k == Batch::kCross) {  // its force as evaluated, in its place
+        const std::uint32_t c = next_cross++;
+        f += cross_f[c];
+        if constexpr (kTorques) t -= cross_ti[c];
+        if (keep) pf[p] = cross_f[c];
+        continue;
+      }
+      const Vec3 fk{bt.fx[k], bt.fy[k], bt.fz[k]};
+      f += fk;
+      fc[j] -= fk;
+      if constexpr (kTorques) {
+        const Vec3 nxt{bt.nxtx[k], bt.nxty[k], bt.nxtz[k]};
+        t -= bt.ai[k] * nxt;
+        tc[j] -= bt.aj[k] * nxt;
+      }
+      if constexpr (kFriction) xi[p] = Vec3{bt.xix[k], bt.xiy[k], bt.xiz[k]};
+      if (keep) pf[p] = fk;
+    }
+    finish(i, f, t, dt_hist, kick, watch);
+  }
+}
+
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::pair_forces(double dt_hist) {
   const std::size_t nl = live_list.size();
@@ -685,21 +857,29 @@ void EngineFor<Law, T>::pair_forces(double dt_hist) {
 template <typename Law, Tangential T>
 inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::contact(
     std::size_t i, std::uint32_t j, std::uint32_t p, const Vec3& d, double dt_hist) {
-  const double rs = r[i] + r[j];
+  return pair_contact(law, pc[p], d, r[i], r[j], vp[i] - vp[j], wp[i], wp[j], v[i] - v[j], w[i], w[j], xi[p],
+                      dt_hist);
+}
+
+template <typename Law, Tangential T>
+[[gnu::always_inline]] inline typename EngineFor<Law, T>::PairContact EngineFor<Law, T>::pair_contact(
+    const Law& law, const typename Law::Pair& pair, const Vec3& d, double ri, double rj, const Vec3& dvp,
+    const Vec3& wpi, const Vec3& wpj, const Vec3& dv, const Vec3& wi, const Vec3& wj, Vec3& xi, double dt_hist) {
+  const double rs = ri + rj;
   const double dist = std::sqrt(dot(d, d));
   const Vec3 nv = d * (1.0 / dist);
   const double hd = 0.5 * (rs - dist);
   // Contact point mid-overlap: lever arms r - delta/2 add up to the centre distance, so
   // pair torques conserve angular momentum exactly.
-  const double ai = r[i] - hd, aj = r[j] - hd;
-  const Vec3 v_rel = vp[i] - vp[j] - cross(ai * wp[i] + aj * wp[j], nv);
+  const double ai = ri - hd, aj = rj - hd;
+  const Vec3 v_rel = dvp - cross(ai * wpi + aj * wpj, nv);
   if constexpr (kFriction) {
-    const Vec3 v_mid = v[i] - v[j] - cross(ai * w[i] + aj * w[j], nv);
-    const ContactForce f = law.force(pc[p], nv, 2.0 * hd, v_rel, v_mid, xi[p], dt_hist);
+    const Vec3 v_mid = dv - cross(ai * wi + aj * wj, nv);
+    const ContactForce f = law.force(pair, nv, 2.0 * hd, v_rel, v_mid, xi, dt_hist);
     // Torques -(r - delta/2) n x F_t on both (sign: walls.hpp).
     return {f, cross(nv, f.tangential), ai, aj};
   } else {
-    return {law.frictionless_force(pc[p], nv, 2.0 * hd, v_rel), Vec3{}, ai, aj};
+    return {law.frictionless_force(pair, nv, 2.0 * hd, v_rel), Vec3{}, ai, aj};
   }
 }
 

@@ -120,5 +120,69 @@ TEST(LinearSpringDashpot, KernelGivesSpringDashpotAndCoulombBound) {
   EXPECT_DOUBLE_EQ(-law.k_t * xi2.y - c.damping_t_ratio * pair.c_n * 1.0, g.tangential.y);
 }
 
+// The kernel is written without branches, for the solver's vectorised loop over a batch of
+// contacts. Here the law of PAPER.md §2 with its branches, as written before that: each
+// case taken by its own branch (a new spring, a contact turning a little and a lot, a
+// spring along the normal, sticking and sliding) gives the same bits.
+TEST(LinearSpringDashpot, TheKernelWithoutBranchesIsTheBranchedLawBitForBit) {
+  ContactParams c;
+  c.friction = 0.3;
+  const LinearSpringDashpot law = LinearSpringDashpot::from(c);
+  const LinearSpringDashpot::Pair pair = law.pair(1.2e-4, 1.5e-3);
+  auto branched = [&](const Vec3& n, double delta, const Vec3& v_rel, const Vec3& v_move, Vec3& xi,
+                      double dt) {
+    const double vn = dot(v_rel, n);
+    const double fn = c.k_n * delta - pair.c_n * vn;
+    const Vec3 vt = v_rel - vn * n;
+    const double xi2_old = dot(xi, xi);
+    if (xi2_old > 0.0) {
+      const double xn = dot(xi, n);
+      xi -= xn * n;
+      const double q = xn * xn / xi2_old;
+      if (q < 1e-5) {
+        xi *= 1.0 + q * (0.5 + 0.375 * q);
+      } else {
+        const double xi2_new = dot(xi, xi);
+        if (xi2_new > 0.0) xi *= std::sqrt(xi2_old / xi2_new);
+      }
+    }
+    xi += (v_move - dot(v_move, n) * n) * dt;
+    const double c_t = c.damping_t_ratio * pair.c_n;
+    const double k_t = c.k_t_ratio * c.k_n;
+    Vec3 ft = -k_t * xi - c_t * vt;
+    const double ft2 = dot(ft, ft);
+    const double limit = c.friction * std::fabs(fn);
+    if (ft2 > limit * limit) {
+      ft *= limit / std::sqrt(ft2);
+      xi = (ft + c_t * vt) * (-1.0 / k_t);
+    }
+    return ContactForce{fn * n + ft, ft};
+  };
+  const double s = 1.0 / std::sqrt(3.0);
+  const Vec3 n{s, s, -s};
+  struct Case {
+    const char* what;
+    Vec3 xi, v_rel;
+  };
+  const Case cases[] = {
+      {"new spring", {}, {1e-3, -2e-3, 5e-4}},
+      {"a little turned, sticking", {1e-8, -0.999e-8, 0.0}, {1e-4, 0.0, 1e-4}},
+      {"turned by 0.3 rad", {1e-7, 0.0, 1e-7 * std::tan(0.3) + 1e-7}, {1e-4, 0.0, 1e-4}},
+      {"along the normal", {1e-7 * s, 1e-7 * s, -1e-7 * s}, {0.0, 0.0, 0.0}},
+      {"sliding", {2e-6, -1e-6, 1e-6}, {0.5, -0.3, 0.1}},
+      {"sliding from rest", {}, {2.0, 1.0, 0.0}},
+  };
+  for (const Case& k : cases) {
+    Vec3 xi_a = k.xi, xi_b = k.xi;
+    const Vec3 v_move = 0.9 * k.v_rel;
+    const ContactForce a = law.force(pair, n, 2e-5, k.v_rel, v_move, xi_a, 1e-5);
+    const ContactForce b = branched(n, 2e-5, k.v_rel, v_move, xi_b, 1e-5);
+    EXPECT_EQ(a.total, b.total) << k.what;
+    EXPECT_EQ(a.tangential, b.tangential) << k.what;
+    EXPECT_EQ(xi_a, xi_b) << k.what;
+    EXPECT_TRUE(finite(a.total) && finite(xi_a)) << k.what;
+  }
+}
+
 }  // namespace
 }  // namespace cgc::dem
