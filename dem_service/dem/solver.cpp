@@ -785,9 +785,10 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       bt.first[n_e] = i;
       bt.second[n_e] = j;
       bt.slot[n_e] = crossing_pair ? Batch::kCross : n_b;
-      n_e += (touch || crossing_pair) ? 1u : 0u;
-      n_b += (touch && !crossing_pair) ? 1u : 0u;
-      if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
+      // Without a branch: whether a listed pair touches is a coin toss in a packed bed.
+      n_e += static_cast<std::uint32_t>(touch | crossing_pair);
+      n_b += static_cast<std::uint32_t>(touch & !crossing_pair);
+      if constexpr (kFriction) xi[p] *= static_cast<double>(touch);
       if (keep) pf[p] = Vec3{};
     }
     row_end[i - i0] = n_e;
