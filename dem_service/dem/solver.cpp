@@ -906,8 +906,8 @@ inline void EngineFor<Law, T>::walk_row(std::size_t i, Also also, Clear clear, V
       const double rs = ri + r[j];
       const bool touch = dot(d, d) < rs * rs;
       picked[count] = p;
-      count += (touch || also(j)) ? 1u : 0u;
-      if constexpr (kFriction) xi[p] *= touch ? 1.0 : 0.0;
+      count += static_cast<unsigned>(touch | also(j));  // no branch (batched_rows)
+      if constexpr (kFriction) xi[p] *= static_cast<double>(touch);
       clear(p);
     }
     for (unsigned k = 0; k < count; ++k) visit(picked[k], second[picked[k]]);
