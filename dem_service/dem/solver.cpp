@@ -311,12 +311,12 @@ namespace {
 // per component, so that the loop over them is vectorised (the compiler evaluates two or
 // four contacts at once). Each listed pair of the rows is an entry, in row and pair order;
 // an entry that touches is a slot of the batch, a cross pair (its force evaluated before
-// the blocks) is marked kCross. A batch lives on the stack of one call; only the law's
+// the blocks) is marked kCross, a pair of two sleeping particles (its force held) kHeld. A batch lives on the stack of one call; only the law's
 // per-pair constants (pc) are initialised there.
 template <typename Pair>
 struct PairBatch {
   static constexpr std::uint32_t kSize = 128;  // listed pairs of the rows at most
-  static constexpr std::uint32_t kCross = ~0u;
+  static constexpr std::uint32_t kCross = ~0u, kHeld = ~0u - 1;
   // Entries.
   std::uint32_t pair[kSize], first[kSize], second[kSize], slot[kSize];
   // Slots: in (and the spring, in and out).
@@ -420,12 +420,14 @@ class EngineFor final : public LawEngine {
   static PairContact pair_contact(const Law& law, const typename Law::Pair& pair, const Vec3& d, double ri,
                                   double rj, const Vec3& dvp, const Vec3& wpi, const Vec3& wpj, const Vec3& dv,
                                   const Vec3& wi, const Vec3& wj, Vec3& xi, double dt_hist);
-  // Rows [i0, i1) of a block without sleepers, whose listed pairs fit in one PairBatch:
-  // their touching pairs evaluated as one batch, then each row summed and finished.
+  // The contact kernel over a batch's slots, in one vectorised loop (batched_rows).
   static void batch_kernel(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist);
   static void evaluate_batch(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist);
   static void evaluate_batch_avx2(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
                                   double dt_hist);
+  // Rows [i0, i1) of a block, whose listed pairs fit in one PairBatch: their touching pairs
+  // evaluated as one batch, then each row summed and finished (or, asleep, held).
+  template <bool Sleepers>
   void batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1, std::uint32_t& next_cross,
                     double dt_hist, bool kick, bool watch, bool keep);
   template <typename Also, typename Clear, typename Visit>
@@ -677,14 +679,14 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
   }
   std::uint32_t next_cross = block_cross[b];
   for (std::uint32_t i = b0; i < b1; ++i) {
-    if constexpr (!Sleepers) {
+    {
       // The rows from i whose listed pairs fit in a batch (and as many rows at most); a row
       // longer than a batch alone is walked as below.
       constexpr std::uint32_t kSize = PairBatch<typename Law::Pair>::kSize;
       std::uint32_t i1 = i;
       while (i1 < b1 && i1 - i < kSize && pairs.row_start[i1 + 1] - pairs.row_start[i] <= kSize) ++i1;
       if (i1 > i) {
-        batched_rows(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
+        batched_rows<Sleepers>(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
         i = i1 - 1;
         continue;
       }
@@ -757,13 +759,14 @@ template <typename Law, Tangential T>
   batch_kernel(lw, bt, n_b, dt_hist);
 }
 
-// Rows [i0, i1) of a block (no sleepers), as fused_block walks them one by one, with the
-// same operations in the same order: first every listed pair of the rows is tested
+// Rows [i0, i1) of a block, as fused_block walks them one by one, with the same operations
+// in the same order: first every listed pair of the rows is tested
 // (walk_row's first pass), then the touching ones are gathered and evaluated together,
 // then each row in turn sums its pairs in order and is finished. Evaluating the rows'
 // contacts before any of them is kicked changes nothing: a pair (i, j) has j > i, and j
 // is kicked after i's row.
 template <typename Law, Tangential T>
+template <bool Sleepers>
 void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1,
                                      std::uint32_t& next_cross, double dt_hist, bool kick, bool watch,
                                      bool keep) {
@@ -776,26 +779,28 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
   for (std::uint32_t i = i0; i < i1; ++i) {
     const Vec3 x_i = x[i];
     const double ri = r[i];
+    const bool held_i = Sleepers && asleep[i];
     for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
       const std::uint32_t j = second[p];
       const Vec3 d = x_i - x[j];
       const double rs = ri + r[j];
       const bool touch = dot(d, d) < rs * rs, crossing_pair = j >= b1;
+      const bool held_pair = held_i && asleep[j];
       bt.pair[n_e] = p;
       bt.first[n_e] = i;
       bt.second[n_e] = j;
-      bt.slot[n_e] = crossing_pair ? Batch::kCross : n_b;
+      bt.slot[n_e] = crossing_pair ? Batch::kCross : (held_pair ? Batch::kHeld : n_b);
       // Without a branch: whether a listed pair touches is a coin toss in a packed bed.
       n_e += static_cast<std::uint32_t>(touch | crossing_pair);
-      n_b += static_cast<std::uint32_t>(touch & !crossing_pair);
+      n_b += static_cast<std::uint32_t>(touch & !crossing_pair & !held_pair);
       if constexpr (kFriction) xi[p] *= static_cast<double>(touch);
-      if (keep) pf[p] = Vec3{};
+      if (keep && !held_pair) pf[p] = Vec3{};
     }
     row_end[i - i0] = n_e;
   }
   for (std::uint32_t e = 0; e < n_e; ++e) {
     const std::uint32_t k = bt.slot[e];
-    if (k == Batch::kCross) continue;
+    if (k == Batch::kCross || k == Batch::kHeld) continue;
     const std::uint32_t i = bt.first[e], j = bt.second[e], p = bt.pair[e];
     const Vec3 d = x[i] - x[j], dvp = vp[i] - vp[j];
     bt.dx[k] = d.x, bt.dy[k] = d.y, bt.dz[k] = d.z;
@@ -829,16 +834,25 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
         if (keep) pf[p] = cross_f[c];
         continue;
       }
+      if (Sleepers && k == Batch::kHeld) {  // both asleep: the force held
+        f += pf[p];
+        fc[j] -= pf[p];
+        continue;
+      }
       const Vec3 fk{bt.fx[k], bt.fy[k], bt.fz[k]};
       f += fk;
       fc[j] -= fk;
       if constexpr (kTorques) {
         const Vec3 nxt{bt.nxtx[k], bt.nxty[k], bt.nxtz[k]};
         t -= bt.ai[k] * nxt;
-        tc[j] -= bt.aj[k] * nxt;
+        if (!(Sleepers && asleep[j])) tc[j] -= bt.aj[k] * nxt;
       }
       if constexpr (kFriction) xi[p] = Vec3{bt.xix[k], bt.xiy[k], bt.xiz[k]};
       if (keep) pf[p] = fk;
+    }
+    if (Sleepers && asleep[i]) {  // held: its sum is its wake test
+      hold(i, f);
+      continue;
     }
     finish(i, f, t, dt_hist, kick, watch);
   }
