@@ -311,8 +311,9 @@ namespace {
 // per component, so that the loop over them is vectorised (the compiler evaluates two or
 // four contacts at once). Each listed pair of the rows is an entry, in row and pair order;
 // an entry that touches is a slot of the batch, a cross pair (its force evaluated before
-// the blocks) is marked kCross, a pair of two sleeping particles (its force held) kHeld. A batch lives on the stack of one call; only the law's
-// per-pair constants (pc) are initialised there.
+// the blocks) is marked kCross, a pair of two sleeping particles (its force held) kHeld.
+// A batch lives on the stack of one call; only the law's per-pair constants (pc) are
+// initialised there.
 template <typename Pair>
 struct PairBatch {
   static constexpr std::uint32_t kSize = 128;  // listed pairs of the rows at most
@@ -760,8 +761,8 @@ template <typename Law, Tangential T>
 }
 
 // Rows [i0, i1) of a block, as fused_block walks them one by one, with the same operations
-// in the same order: first every listed pair of the rows is tested
-// (walk_row's first pass), then the touching ones are gathered and evaluated together,
+// in the same order: first every listed pair of the rows is tested (walk_row's first
+// pass), then the touching ones are gathered and evaluated together,
 // then each row in turn sums its pairs in order and is finished. Evaluating the rows'
 // contacts before any of them is kicked changes nothing: a pair (i, j) has j > i, and j
 // is kicked after i's row.
@@ -790,6 +791,9 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       bt.first[n_e] = i;
       bt.second[n_e] = j;
       bt.slot[n_e] = crossing_pair ? Batch::kCross : (held_pair ? Batch::kHeld : n_b);
+      // The geometry of the next slot, kept if this pair is it (overwritten if not).
+      bt.dx[n_b] = d.x, bt.dy[n_b] = d.y, bt.dz[n_b] = d.z;
+      bt.ri[n_b] = ri, bt.rj[n_b] = r[j];
       // Without a branch: whether a listed pair touches is a coin toss in a packed bed.
       n_e += static_cast<std::uint32_t>(touch | crossing_pair);
       n_b += static_cast<std::uint32_t>(touch & !crossing_pair & !held_pair);
@@ -802,9 +806,7 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
     const std::uint32_t k = bt.slot[e];
     if (k == Batch::kCross || k == Batch::kHeld) continue;
     const std::uint32_t i = bt.first[e], j = bt.second[e], p = bt.pair[e];
-    const Vec3 d = x[i] - x[j], dvp = vp[i] - vp[j];
-    bt.dx[k] = d.x, bt.dy[k] = d.y, bt.dz[k] = d.z;
-    bt.ri[k] = r[i], bt.rj[k] = r[j];
+    const Vec3 dvp = vp[i] - vp[j];
     bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
     bt.wpix[k] = wp[i].x, bt.wpiy[k] = wp[i].y, bt.wpiz[k] = wp[i].z;
     bt.wpjx[k] = wp[j].x, bt.wpjy[k] = wp[j].y, bt.wpjz[k] = wp[j].z;
