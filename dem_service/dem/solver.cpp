@@ -220,6 +220,7 @@ struct SolverState {
   mutable std::uint64_t held_cached = ~std::uint64_t{0};
   mutable std::size_t held_contacts = 0;
   mutable double held_worst = 0.0;
+  mutable std::size_t held_who = 0;  // the lowest id whose held ratio is held_worst
   // The last diagnostics without the elastic energy, and the revision they are of: a bed
   // asleep throughout gives the same ones without a pass over its particles and pairs.
   mutable std::uint64_t diag_cached = ~std::uint64_t{0};
@@ -1584,6 +1585,7 @@ std::vector<int> Solver::contact_counts() const {
 Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   const LawEngine& s = *impl_->engine;
   if (!with_elastic_energy && s.diag_cached == s.revision) return s.diag;
+  constexpr std::size_t kNobody = std::numeric_limits<std::size_t>::max();
   const int nt = thread_count(params_, n_);
   const std::size_t np = s.pairs.size(), n = s.x.size();  // the particles present
   auto pair_ratio = [&](std::size_t p) {
@@ -1617,17 +1619,22 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     // Held pairs and walls from the cache; the rest from the live particles (every pair
     // with an awake member is in the row of a live particle).
     if (s.held_cached != s.held_version) {
-      std::size_t count = 0;
+      std::size_t count = 0, who = kNobody;
       double held = 0.0;
+      auto keep = [&](double ratio, std::size_t id) {
+        if (ratio > held) held = ratio, who = id;
+        else if (ratio == held && ratio > 0.0) who = std::min(who, id);
+      };
       for (std::size_t p = 0; p < np; ++p)
         if (s.asleep[s.pairs.first[p]] && s.asleep[s.pairs.second[p]] && s.touching(p)) {
           ++count;
-          held = std::max(held, pair_ratio(p));
+          keep(pair_ratio(p), std::min(s.id[s.pairs.first[p]], s.id[s.pairs.second[p]]));
         }
       for (std::size_t i = 0; i < n; ++i)
-        if (s.asleep[i]) held = std::max(held, wall_ratio(i));
+        if (s.asleep[i]) keep(wall_ratio(i), s.id[i]);
       s.held_contacts = count;
       s.held_worst = held;
+      s.held_who = who;
       s.held_cached = s.held_version;
     }
     std::size_t contacts = s.held_contacts;
@@ -1647,14 +1654,27 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   d.max_overlap_ratio = worst;
   if (worst > 0.0) {
     // Which particle: one serial pass over the contacts for the one whose ratio is `worst`
-    // (the same expressions, so the same bits), the lowest id where several are.
-    std::size_t who = std::numeric_limits<std::size_t>::max();
-    for (std::size_t p = 0; p < np; ++p)
+    // (the same expressions, so the same bits), the lowest id where several are. With
+    // sleepers, the held part's is cached and the pass goes over the live rows only.
+    std::size_t who = kNobody;
+    auto pair_who = [&](std::size_t p) {
       if (s.touching(p) && pair_ratio(p) == worst)
         who = std::min<std::size_t>(who, std::min(s.id[s.pairs.first[p]], s.id[s.pairs.second[p]]));
-    for (std::size_t i = 0; i < n_; ++i)
-      if (wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
-    d.max_overlap_particle = who == std::numeric_limits<std::size_t>::max() ? 0 : who;
+    };
+    if (s.n_asleep == 0) {
+      for (std::size_t p = 0; p < np; ++p) pair_who(p);
+      for (std::size_t i = 0; i < n; ++i)
+        if (wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
+    } else {
+      if (s.held_worst == worst) who = s.held_who;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!s.live[i]) continue;
+        if (!s.asleep[i] && wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
+        for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
+          if (!(s.asleep[i] && s.asleep[s.pairs.second[p]])) pair_who(p);
+      }
+    }
+    d.max_overlap_particle = who == kNobody ? 0 : who;
   }
   d.bed_height = surface_height(s.x, s.r, s.box, 2.0 * s.r_max);
   if (!with_elastic_energy) {
