@@ -153,6 +153,10 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
   run_->append("mean_contacts", p.mean_contacts);
   run_->append("bed_height", p.bed_height);
   run_->append("bulk_packing_fraction", p.bulk_packing_fraction);
+  if (scene_.run.skip.sleep)
+    run_->append("awake_fraction", p.position.empty() ? 0.0
+                                                      : 1.0 - static_cast<double>(p.sleep.asleep) /
+                                                                  static_cast<double>(p.position.size()));
   if (scene_.open_domain()) {
     run_->append("particles_removed", static_cast<double>(p.removed_total));
     run_->append("mass_removed", p.removed_mass);

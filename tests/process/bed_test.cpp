@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "plumbing/h5.hpp"
 #include "process.hpp"
 
 namespace cgc::test {
@@ -103,6 +104,13 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     EXPECT_LE(slept, n * ticks) << skip;
     EXPECT_NEAR(json_number(skip, "slept_fraction", "skipped"), slept / (n * ticks), 1e-12) << skip;
     EXPECT_GT(json_number(skip, "asleep_at_end", "skipped"), 0.9 * n) << skip;
+    // run.h5's awake_fraction: one row a coupling step, the last one the end's count, and it
+    // falls from the whole bed at the start (the gas wakes it) to the few it ends with.
+    const auto awake = plumbing::read_dataset(dir + "/low_skip/run.h5", "/series/awake_fraction", "run.h5").values;
+    ASSERT_EQ(awake.size(), steps + 1.0);
+    EXPECT_EQ(awake.back(), 1.0 - json_number(skip, "asleep_at_end", "skipped") / n);
+    EXPECT_EQ(awake.front(), 1.0);
+    EXPECT_FALSE(plumbing::has_dataset(dir + "/low_full/run.h5", "/series/awake_fraction"));
     const double partial = json_number(skip, "partial", "dem_answers");
     EXPECT_GT(partial, 0.5 * steps) << skip;
     EXPECT_LE(partial, steps) << skip;
