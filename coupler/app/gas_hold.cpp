@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "coupling/interpolation.hpp"
+
 namespace cgc::coupler {
 namespace {
 
@@ -28,38 +30,28 @@ bool inflow_constant(const GasHoldRule& rule, double t0, double t1) {
   return true;
 }
 
-// The gas the particles feel: the cells of every layer of the grid up to one above the
-// highest that holds 1 % solid or more (the smoothed porosity has tails) (their velocity and
-// pressure gradient are interpolated to the particles). Above it the freeboard flow may develop for
-// minutes (viscous diffusion across the box) without changing a force.
-struct FeltCells {
-  int nx = 1, ny = 1, top = -1;  // layers j <= top count
-  bool operator()(std::size_t c) const {
-    return static_cast<int>((c / static_cast<std::size_t>(nx)) % static_cast<std::size_t>(ny)) <=
-           top;
-  }
-};
-
-FeltCells felt_cells(const GasHoldRule& rule, const std::vector<double>& porosity) {
-  FeltCells f{rule.nx, rule.ny, -1};
-  for (std::size_t c = 0; c < porosity.size(); ++c)
-    if (porosity[c] < 0.99)
-      f.top = std::max(f.top, static_cast<int>((c / static_cast<std::size_t>(f.nx)) %
-                                               static_cast<std::size_t>(f.ny)));
-  f.top = std::min(f.top + 1, f.ny - 1);
-  return f;
-}
-
-// max_c |a_c - b_c| / max_c |a_c| over the felt cells.
-double relative_change(const std::vector<Vec3>& now, const std::vector<Vec3>& before,
-                       const FeltCells& felt) {
+// max_i |u_i - b_i| / max_i |u_i| over the particles present, where u_i and b_i are the
+// fields `now` and `before` interpolated at particle i's centre (as the force model does);
+// over every cell when no particle is present (no force to keep: the gas itself).
+double felt_change(const coupling::Interpolator& interp, const DemState& particles,
+                   const std::vector<Vec3>& now, const std::vector<Vec3>& before) {
   if (now.size() != before.size()) return 1.0;
+  std::vector<Vec3> delta(now.size());
+  for (std::size_t c = 0; c < now.size(); ++c) delta[c] = now[c] - before[c];
   double diff = 0.0, scale = 0.0;
-  for (std::size_t c = 0; c < now.size(); ++c) {
-    if (!felt(c)) continue;
-    diff = std::max(diff, norm(now[c] - before[c]));
-    scale = std::max(scale, norm(now[c]));
+  bool any = false;
+  for (std::size_t i = 0; i < particles.position.size(); ++i) {
+    if (!particles.removed.empty() && particles.removed[i]) continue;
+    const coupling::Stencil st = interp.stencil(particles.position[i]);
+    diff = std::max(diff, norm(coupling::Interpolator::at(st, delta.data())));
+    scale = std::max(scale, norm(coupling::Interpolator::at(st, now.data())));
+    any = true;
   }
+  if (!any)
+    for (std::size_t c = 0; c < now.size(); ++c) {
+      diff = std::max(diff, norm(delta[c]));
+      scale = std::max(scale, norm(now[c]));
+    }
   return scale > 0.0 ? diff / scale : (diff > 0.0 ? 1.0 : 0.0);
 }
 
@@ -94,9 +86,9 @@ void note_solving(const GasHoldRule& rule, CouplerState& s) {
 
 void note_solved(const GasHoldRule& rule, CouplerState& s) {
   if (!rule.enabled) return;
-  const FeltCells felt = felt_cells(rule, s.porosity);
-  const double du = relative_change(s.gas.velocity, s.hold.velocity_before, felt);
-  const double dg = relative_change(s.gas.pressure_gradient, s.hold.gradient_before, felt);
+  const coupling::Interpolator interp(rule.grid);
+  const double du = felt_change(interp, s.particles, s.gas.velocity, s.hold.velocity_before);
+  const double dg = felt_change(interp, s.particles, s.gas.pressure_gradient, s.hold.gradient_before);
   s.hold.change = std::max(du, dg);
 }
 

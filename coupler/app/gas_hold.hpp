@@ -5,10 +5,13 @@
 // then costs no pressure solve per coupling step.
 //
 // A step may be held when every one of these holds:
-//   - the last solved fluid step changed the gas the particles feel (the layers up to one
-//     above the highest that holds 1 % solid) by less than `tolerance`: the largest change of a
-//     cell's velocity over the largest cell speed, and the same for the pressure gradient
-//     (GasHoldState::change);
+//   - the last solved fluid step changed the gas the particles feel by less than
+//     `tolerance` (GasHoldState::change): at every particle's centre, the change of the gas
+//     velocity interpolated there (the stencil the drag uses) over the largest interpolated
+//     gas speed, and the same for the pressure gradient. The change is taken at the
+//     particles' present positions, so a particle's own motion does not count; cells no
+//     particle's stencil reaches (the freeboard, whose flow may develop for minutes by
+//     viscous diffusion across the box) do not count either;
 //   - the DEM's answer was partial (few particles moved), and the porosity differs from
 //     the one that step was solved with by less than `tolerance` in every cell;
 //   - the inflow is the same at the start of the solved step and at the end of this one,
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "app/state.hpp"
+#include "core/grid.hpp"
 #include "core/ticks.hpp"
 
 namespace cgc::coupler {
@@ -30,7 +34,7 @@ struct GasHoldRule {
   double tolerance = 1e-5;  ///< relative change per step [-] (run.skip.gas_tolerance)
   Tick max_hold = 0;        ///< longest hold [ticks] (run.skip.gas_max_hold)
   double tick_seconds = 0.0;
-  int nx = 1, ny = 1;  ///< gas cells along x and y (Grid::index order)
+  Grid grid;  ///< the gas grid
   /// gas.inflow_schedule (time [s], superficial velocity [m/s]); empty: a constant inflow.
   std::vector<std::pair<double, double>> inflow_schedule;
 };

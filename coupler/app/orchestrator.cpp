@@ -110,8 +110,7 @@ void Orchestrator::set_up() {
   SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};
   const Scene::Run::Skip& skip = scene_.run.skip;
   parts.hold = {skip.steady_gas,      skip.gas_tolerance,       time_.ticks(skip.gas_max_hold),
-                time_.dt,             scene_.fluid.cells[0],    scene_.fluid.cells[1],
-                scene_.gas.inflow_schedule};
+                time_.dt,             scene_.grid(),            scene_.gas.inflow_schedule};
   scheme_ = make_scheme(interphase_ ? scene_.coupling.scheme : "dem_only", parts);
 }
 

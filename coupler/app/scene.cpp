@@ -424,8 +424,9 @@ Scene read(SceneReader& r) {
                                "no fluid step while the gas has stopped changing and the bed hardly moves "
                                "(a partial DEM answer, the porosity within run.skip.gas_tolerance)"});
   skip.gas_tolerance = r.number({"run.skip.gas_tolerance", 1e-5, 0.0, 1.0, true, "",
-                                 "the gas counts as steady when a solved step changed no cell's velocity or "
-                                 "pressure gradient by more than this fraction of the largest one"});
+                                 "the gas counts as steady when a solved step changed the gas velocity and pressure "
+                                 "gradient interpolated at every particle by less than this fraction of the "
+                                 "largest at a particle"});
   skip.gas_max_hold = r.number({"run.skip.gas_max_hold", 0.05, 0.0, 1e6, true, "s",
                                 "longest hold of the gas before one step is solved again to check it"});
   skip.wake_force = r.number({"run.skip.wake_force", 0.01, 0.0, 1e3, false, "",

@@ -68,8 +68,13 @@ class FakeFluid final : public FluidPeer {
   void await_fields(Tick tick, GasState& into) override {
     log_.push_back("fluid.await@" + std::to_string(tick));
     for (Vec3& u : into.velocity) u = {0.0, steady ? 1.0 : 0.1 * static_cast<double>(tick), 0.0};
+    if (drift_layer < 0) return;
+    for (std::size_t c = 0; c < into.velocity.size(); ++c)
+      if (static_cast<int>((c / kNx) % kNy) == drift_layer) into.velocity[c].y += 0.1 * static_cast<double>(tick);
   }
+  static constexpr std::size_t kNx = 2, kNy = 4;  ///< the Rig's grid
   bool steady = false;  ///< a gas at 1 m/s from its first step on
+  int drift_layer = -1;  ///< a layer of cells (j) whose gas speeds up by 0.1 m/s a tick
   std::vector<double> beta_cells;
 
  private:
@@ -146,7 +151,7 @@ TEST(Schemes, TheGasIsHeldWhileItAndTheBedAreSteadyAndSolvedAgainAfterTheLongest
     r.dem.asleep = true;
     r.fluid.steady = true;
     SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
-    parts.hold = {true, 1e-5, 30, 1e-4, r.grid.nx, r.grid.ny, {}};
+    parts.hold = {true, 1e-5, 30, 1e-4, r.grid, {}};
     const auto scheme = make_scheme(name, parts);
     std::vector<std::string> fluid_calls;
     std::vector<Vec3> solved_forces;
@@ -175,13 +180,37 @@ TEST(Schemes, TheGasIsHeldWhileItAndTheBedAreSteadyAndSolvedAgainAfterTheLongest
   }
 }
 
+TEST(Schemes, TheGasIsHeldWhileItChangesOnlyWhereNoParticleFeelsIt) {
+  // A sleeping bed in a gas steady at 1 m/s but for one layer of cells, whose speed grows
+  // every step. The top layer (centres at y = 7 cm) is beyond every particle's stencil:
+  // the highest particle sits at y = 5 cm, on the centres of the layer below, so its
+  // interpolated gas holds none of the top layer. The gas is held from the third step on,
+  // as if the layer were steady. The layer at y = 5 cm is felt by that particle: every
+  // step is solved. (The layer at 7 cm lies within one layer of a cell holding 1.4 %
+  // solid; a rule over cells near the solid would count it.)
+  for (const int layer : {3, 2}) {
+    Rig r;
+    r.dem.asleep = true;
+    r.fluid.steady = true;
+    r.fluid.drift_layer = layer;
+    SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
+    parts.hold = {true, 1e-5, 1000, 1e-4, r.grid, {}};
+    const auto scheme = make_scheme("serial", parts);
+    for (Tick t = 0; t < 60; t += 10) {
+      scheme->step(t + 10, false, r.state);
+      r.state.tick = t + 10;
+    }
+    EXPECT_EQ(r.state.skipped.fluid_steps_held, layer == 3 ? 4u : 0u) << "layer " << layer;
+  }
+}
+
 TEST(Schemes, TheGasIsNotHeldWhileTheInflowChangesOrTheBedMoves) {
   Rig r;
   r.fluid.steady = true;
   SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
   // A ramp from t = 3 ms on (tick 30 at 1e-4 s a tick): no hold once it starts.
   parts.hold = {
-      true, 1e-5, 1000, 1e-4, r.grid.nx, r.grid.ny, {{0.0, 1.0}, {0.003, 1.0}, {0.01, 2.0}}};
+      true, 1e-5, 1000, 1e-4, r.grid, {{0.0, 1.0}, {0.003, 1.0}, {0.01, 2.0}}};
   r.dem.asleep = true;
   const auto scheme = make_scheme("serial", parts);
   std::vector<bool> held;
@@ -196,7 +225,7 @@ TEST(Schemes, TheGasIsNotHeldWhileTheInflowChangesOrTheBedMoves) {
   Rig m;
   m.fluid.steady = true;
   SchemeParts moving{m.dem, &m.fluid, &m.interphase, {}};
-  moving.hold = {true, 1e-5, 1000, 1e-4, m.grid.nx, m.grid.ny, {}};
+  moving.hold = {true, 1e-5, 1000, 1e-4, m.grid, {}};
   const auto other = make_scheme("serial", moving);
   for (Tick t = 0; t < 50; t += 10) {
     other->step(t + 10, false, m.state);
