@@ -30,29 +30,37 @@ bool inflow_constant(const GasHoldRule& rule, double t0, double t1) {
   return true;
 }
 
-// max_i |u_i - b_i| / max_i |u_i| over the particles present, where u_i and b_i are the
-// fields `now` and `before` interpolated at particle i's centre (as the force model does);
-// over every cell when no particle is present (no force to keep: the gas itself).
-double felt_change(const coupling::Interpolator& interp, const DemState& particles,
-                   const std::vector<Vec3>& now, const std::vector<Vec3>& before) {
-  if (now.size() != before.size()) return 1.0;
-  std::vector<Vec3> delta(now.size());
-  for (std::size_t c = 0; c < now.size(); ++c) delta[c] = now[c] - before[c];
-  double diff = 0.0, scale = 0.0;
+// The change of the gas the particles feel: max_i |F_i - B_i| / max_i |F_i| for the gas
+// velocity and for the pressure gradient, where F_i and B_i are the fields now and before
+// interpolated at particle i's centre (as the force model does); the larger of the two.
+// Over every cell when no particle is present (no force to keep: the gas itself).
+double felt_change(const coupling::Interpolator& interp, const DemState& particles, const GasState& gas,
+                   const GasHoldState& hold) {
+  const std::vector<Vec3>&u = gas.velocity, &g = gas.pressure_gradient;
+  if (hold.velocity_before.size() != u.size() || hold.gradient_before.size() != g.size()) return 1.0;
+  std::vector<Vec3> du(u.size()), dg(g.size());
+  for (std::size_t c = 0; c < u.size(); ++c) du[c] = u[c] - hold.velocity_before[c];
+  for (std::size_t c = 0; c < g.size(); ++c) dg[c] = g[c] - hold.gradient_before[c];
+  double u_diff = 0.0, u_scale = 0.0, g_diff = 0.0, g_scale = 0.0;
   bool any = false;
   for (std::size_t i = 0; i < particles.position.size(); ++i) {
     if (!particles.removed.empty() && particles.removed[i]) continue;
     const coupling::Stencil st = interp.stencil(particles.position[i]);
-    diff = std::max(diff, norm(coupling::Interpolator::at(st, delta.data())));
-    scale = std::max(scale, norm(coupling::Interpolator::at(st, now.data())));
+    u_diff = std::max(u_diff, norm(coupling::Interpolator::at(st, du.data())));
+    u_scale = std::max(u_scale, norm(coupling::Interpolator::at(st, u.data())));
+    g_diff = std::max(g_diff, norm(coupling::Interpolator::at(st, dg.data())));
+    g_scale = std::max(g_scale, norm(coupling::Interpolator::at(st, g.data())));
     any = true;
   }
   if (!any)
-    for (std::size_t c = 0; c < now.size(); ++c) {
-      diff = std::max(diff, norm(delta[c]));
-      scale = std::max(scale, norm(now[c]));
+    for (std::size_t c = 0; c < u.size(); ++c) {
+      u_diff = std::max(u_diff, norm(du[c]));
+      u_scale = std::max(u_scale, norm(u[c]));
+      g_diff = std::max(g_diff, norm(dg[c]));
+      g_scale = std::max(g_scale, norm(g[c]));
     }
-  return scale > 0.0 ? diff / scale : (diff > 0.0 ? 1.0 : 0.0);
+  auto relative = [](double diff, double scale) { return scale > 0.0 ? diff / scale : (diff > 0.0 ? 1.0 : 0.0); };
+  return std::max(relative(u_diff, u_scale), relative(g_diff, g_scale));
 }
 
 }  // namespace
@@ -86,10 +94,7 @@ void note_solving(const GasHoldRule& rule, CouplerState& s) {
 
 void note_solved(const GasHoldRule& rule, CouplerState& s) {
   if (!rule.enabled) return;
-  const coupling::Interpolator interp(rule.grid);
-  const double du = felt_change(interp, s.particles, s.gas.velocity, s.hold.velocity_before);
-  const double dg = felt_change(interp, s.particles, s.gas.pressure_gradient, s.hold.gradient_before);
-  s.hold.change = std::max(du, dg);
+  s.hold.change = felt_change(coupling::Interpolator(rule.grid), s.particles, s.gas, s.hold);
 }
 
 }  // namespace cgc::coupler

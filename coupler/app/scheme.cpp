@@ -42,15 +42,18 @@ class GasScheme : public CouplingScheme {
 
 /// The gas advances first on the solid phase of the step's start; then the particles
 /// advance under the new gas fields. The exchange is then exact: the particles get
-/// minus what the gas got.
+/// minus what the gas got. A held gas is the same at the step's end as at its start, so
+/// the DEM is sent its forces and Advance before the fluid's answer (the fluid and the
+/// DEM then work at once, as in the parallel scheme, with the same forces).
 class Serial final : public GasScheme {
  public:
   explicit Serial(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
     const bool held = start_gas(next, s);
-    finish_gas(held, next, s);
+    if (!held) finish_gas(held, next, s);
     dem_.send_forces(s.tick, particle_forces(held, /*exact=*/true, s));
     dem_.advance(s.tick, next, with_angular_velocity);
+    if (held) finish_gas(held, next, s);
     dem_.await_state(next, s.particles);
   }
 };
