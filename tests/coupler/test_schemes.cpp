@@ -94,6 +94,14 @@ struct Rig {
   }
 };
 
+/// Steps of 10 ticks from state.tick to `end`, as the orchestrator takes them.
+void steps_to(CouplingScheme& scheme, CouplerState& state, Tick end) {
+  for (Tick t = state.tick; t < end; t += 10) {
+    scheme.step(t + 10, false, state);
+    state.tick = t + 10;
+  }
+}
+
 TEST(Schemes, SerialAdvancesTheGasFirstAndPushesTheParticlesWithTheNewGas) {
   Rig r;
   r.make("serial")->step(10, false, r.state);
@@ -195,11 +203,7 @@ TEST(Schemes, TheGasIsHeldWhileItChangesOnlyWhereNoParticleFeelsIt) {
     r.fluid.drift_layer = layer;
     SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
     parts.hold = {true, 1e-5, 1000, 1e-4, r.grid, {}};
-    const auto scheme = make_scheme("serial", parts);
-    for (Tick t = 0; t < 60; t += 10) {
-      scheme->step(t + 10, false, r.state);
-      r.state.tick = t + 10;
-    }
+    steps_to(*make_scheme("serial", parts), r.state, 60);
     EXPECT_EQ(r.state.skipped.fluid_steps_held, layer == 3 ? 4u : 0u) << "layer " << layer;
   }
 }
@@ -226,11 +230,7 @@ TEST(Schemes, TheGasIsNotHeldWhileTheInflowChangesOrTheBedMoves) {
   m.fluid.steady = true;
   SchemeParts moving{m.dem, &m.fluid, &m.interphase, {}};
   moving.hold = {true, 1e-5, 1000, 1e-4, m.grid, {}};
-  const auto other = make_scheme("serial", moving);
-  for (Tick t = 0; t < 50; t += 10) {
-    other->step(t + 10, false, m.state);
-    m.state.tick = t + 10;
-  }
+  steps_to(*make_scheme("serial", moving), m.state, 50);
   EXPECT_EQ(m.state.skipped.fluid_steps_held, 0u);
 }
 
