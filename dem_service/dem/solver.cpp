@@ -37,11 +37,12 @@
 // and the tangential history with them at zero friction, where the Coulomb bound is zero.
 //
 // Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
-// not integrated; while none sleeps, every pass is the one described above. While some
-// sleep, every pair force is stored (pf) for the pairs that may be held next; with more
-// than half of the particles live, step 3 walks every row as above (a pair of two sleeping
-// particles adding its held force); with fewer, the live particles' pair forces (pf, ptj)
-// are summed per particle in a second pass over them (pair_forces, sum_forces).
+// not integrated; while none sleeps, every pass is the one described above. On the steps
+// before a look for particles to put to sleep, every pair force is stored (pf) for the
+// pairs that may be held next. While some sleep, with more than half of the particles
+// live, step 3 walks every row as above (a pair of two sleeping particles adding its held
+// force); with fewer, the live particles' pair forces (pf, ptj) are summed per particle in
+// a second pass over them (pair_forces, sum_forces).
 #include "dem/solver.hpp"
 
 #include <omp.h>
@@ -372,13 +373,12 @@ class EngineFor final : public LawEngine {
       }
       if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
-      if (n_asleep == 0) {
-        // The pair forces are kept for the steps that look for particles to put to sleep
-        // (after_step, fall_asleep), which read them and hold them.
-        forces(dt, true, since_check + 1 >= check_every);
-      } else if (2 * live_list.size() > n) {
+      if (2 * live_list.size() > n || n_asleep == 0) {
         // Most particles live: every row in one pass costs less than the live ones in two.
-        forces(dt, true, true);
+        // The pair forces are kept for the steps that look for particles to put to sleep
+        // (after_step, fall_asleep), which read them and hold them; no other step reads a
+        // stored force but a held pair's, which no pass overwrites.
+        forces(dt, true, since_check + 1 >= check_every);
       } else {
         pair_forces(dt);
         sum_forces(dt, true);
@@ -399,7 +399,7 @@ class EngineFor final : public LawEngine {
   // The contact forces, walls and (kick) the second half kick in one pass (step 3 above);
   // `keep`: the pair forces are stored too (pf; sleeping only). With some particles asleep
   // (Sleepers), every row is walked: held pairs add their held force, a sleeping particle's
-  // sum is its wake test (as asleep_sum), and every other pair force is stored.
+  // sum is its wake test (as asleep_sum), and (keep) every other pair force is stored.
   void forces(double dt_hist, bool kick, bool keep);
   template <bool Sleepers>
   void cross_pair(std::size_t c, double dt_hist);
@@ -619,12 +619,8 @@ void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep) {
       for (std::size_t b = 0; b < nb; ++b) fused_block<Sleepers>(b, dt_hist, kick, watch, keep);
     }
   };
-  if (n_asleep == 0) {
-    pass.template operator()<false>();
-  } else {
-    keep = true;  // a pair may be held from the next step on
-    pass.template operator()<true>();
-  }
+  if (n_asleep == 0) pass.template operator()<false>();
+  else pass.template operator()<true>();
 }
 
 // A pair whose second particle lies in a later block: evaluated before the blocks, as the

@@ -144,6 +144,11 @@ TEST(OpenDomain, TheParticlesLeftCarryOnAndTheMassOutAddsUp) {
   const Diagnostics d = s.diagnostics();
   EXPECT_TRUE(std::isfinite(d.kinetic_energy));
   EXPECT_LT(d.max_overlap_ratio, 0.05);
+  // The deepest contact is a present grain's (the search once ran over the slots of the
+  // start, past the present ones).
+  if (d.max_overlap_ratio > 0.0) {
+    EXPECT_FALSE(gone.at(d.max_overlap_particle)) << d.max_overlap_particle;
+  }
 }
 
 TEST(OpenDomain, RemovalIsIndependentOfThreadsAndResumesBitForBit) {
