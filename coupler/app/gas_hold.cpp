@@ -30,13 +30,14 @@ bool inflow_constant(const GasHoldRule& rule, double t0, double t1) {
   return true;
 }
 
-// The change of the gas the particles feel: max_i |F_i - B_i| / max_i |F_i| for the gas
-// velocity and for the pressure gradient, where F_i and B_i are the fields now and before
-// interpolated at particle i's centre (as the force model does); the larger of the two.
-// Over every cell when no particle is present (no force to keep: the gas itself).
+// The change of the gas the particles feel: max_i |a_i - b_i| / max_i |a_i| for the gas
+// velocity and for the pressure gradient, where a_i and b_i are the field now and before
+// the step interpolated at particle i's centre (as the force model does); the larger of
+// the two. Over every cell when no particle is present (no force to keep: the gas itself).
 double felt_change(const coupling::Interpolator& interp, const DemState& particles, const GasState& gas,
                    const GasHoldState& hold) {
-  const std::vector<Vec3>&u = gas.velocity, &g = gas.pressure_gradient;
+  const std::vector<Vec3>& u = gas.velocity;
+  const std::vector<Vec3>& g = gas.pressure_gradient;
   if (hold.velocity_before.size() != u.size() || hold.gradient_before.size() != g.size()) return 1.0;
   std::vector<Vec3> du(u.size()), dg(g.size());
   for (std::size_t c = 0; c < u.size(); ++c) du[c] = u[c] - hold.velocity_before[c];
