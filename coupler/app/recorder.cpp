@@ -138,6 +138,12 @@ std::vector<T> present(const std::vector<T>& a, const std::vector<std::uint8_t>&
     if (!removed[i]) out.push_back(a[i]);
   return out;
 }
+
+// The share of the particles awake at the DEM's last answer [-] (run.skip.sleep).
+double awake_fraction(const DemState& p) {
+  return p.position.empty() ? 0.0
+                            : 1.0 - static_cast<double>(p.sleep.asleep) / static_cast<double>(p.position.size());
+}
 }  // namespace
 
 double Recorder::rms_speed(const CouplerState& s) {
@@ -153,10 +159,7 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
   run_->append("mean_contacts", p.mean_contacts);
   run_->append("bed_height", p.bed_height);
   run_->append("bulk_packing_fraction", p.bulk_packing_fraction);
-  if (scene_.run.skip.sleep)
-    run_->append("awake_fraction", p.position.empty() ? 0.0
-                                                      : 1.0 - static_cast<double>(p.sleep.asleep) /
-                                                                  static_cast<double>(p.position.size()));
+  if (scene_.run.skip.sleep) run_->append("awake_fraction", awake_fraction(p));
   if (scene_.open_domain()) {
     run_->append("particles_removed", static_cast<double>(p.removed_total));
     run_->append("mass_removed", p.removed_mass);
@@ -273,8 +276,7 @@ void Recorder::progress(const CouplerState& s, bool final) {
   if (scene_.run.skip.sleep && !s.particles.position.empty() && used > 0 &&
       static_cast<std::size_t>(used) < sizeof line)
     std::snprintf(line + used, sizeof line - static_cast<std::size_t>(used), "  awake %.1f%%",
-                  100.0 * (1.0 - static_cast<double>(s.particles.sleep.asleep) /
-                                     static_cast<double>(s.particles.position.size())));
+                  100.0 * awake_fraction(s.particles));
   if (scene_.open_domain() && used > 0 && static_cast<std::size_t>(used) < sizeof line) {
     const std::size_t at = std::strlen(line);
     std::snprintf(line + at, sizeof line - at, "  removed %lld", s.particles.removed_total);

@@ -373,7 +373,7 @@ class EngineFor final : public LawEngine {
       }
       if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
-      if (2 * live_list.size() > n || n_asleep == 0) {
+      if (n_asleep == 0 || 2 * live_list.size() > n) {
         // Most particles live: every row in one pass costs less than the live ones in two.
         // The pair forces are kept for the steps that look for particles to put to sleep
         // (after_step, fall_asleep), which read them and hold them; no other step reads a
@@ -1599,6 +1599,15 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     return 0.5 * s.m[i] * dot(s.v[i], s.v[i]) +
            0.5 * (0.4 * s.m[i] * s.r[i] * s.r[i]) * dot(s.w[i], s.w[i]);
   };
+  // With sleepers: what is not held lies in the rows of the live particles (every pair
+  // with an awake member is in one): visits an awake live particle's walls (wall(i)) and
+  // every pair of live row i that is not of two sleeping particles (pair(p)).
+  auto unheld = [&](std::size_t i, auto&& wall, auto&& pair) {
+    if (!s.live[i]) return;
+    if (!s.asleep[i]) wall(i);
+    for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
+      if (!(s.asleep[i] && s.asleep[s.pairs.second[p]])) pair(p);
+  };
   Diagnostics d;
   d.kinetic_energy = ordered_sum(n, nt, kinetic);  // a sleeping particle has none
   if (with_elastic_energy) d.elastic_energy = s.elastic_energy(nt);
@@ -1612,8 +1621,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst)
     for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, wall_ratio(i));
   } else {
-    // Held pairs and walls from the cache; the rest from the live particles (every pair
-    // with an awake member is in the row of a live particle).
+    // Held pairs and walls from the cache; the rest from the live particles.
     if (s.held_cached != s.held_version) {
       std::size_t count = 0, who = kNobody;
       double held = 0.0;
@@ -1636,15 +1644,14 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
     std::size_t contacts = s.held_contacts;
     worst = s.held_worst;
 #pragma omp parallel for num_threads(nt) schedule(static) reduction(max : worst) reduction(+ : contacts)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!s.live[i]) continue;
-      if (!s.asleep[i]) worst = std::max(worst, wall_ratio(i));
-      for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
-        if (!(s.asleep[i] && s.asleep[s.pairs.second[p]]) && s.touching(p)) {
-          ++contacts;
-          worst = std::max(worst, pair_ratio(p));
-        }
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      unheld(
+          i, [&](std::size_t k) { worst = std::max(worst, wall_ratio(k)); },
+          [&](std::uint32_t p) {
+            if (!s.touching(p)) return;
+            ++contacts;
+            worst = std::max(worst, pair_ratio(p));
+          });
     d.mean_contacts = n > 0 ? 2.0 * static_cast<double>(contacts) / static_cast<double>(n) : 0.0;
   }
   d.max_overlap_ratio = worst;
@@ -1657,18 +1664,15 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
       if (s.touching(p) && pair_ratio(p) == worst)
         who = std::min<std::size_t>(who, std::min(s.id[s.pairs.first[p]], s.id[s.pairs.second[p]]));
     };
+    auto wall_who = [&](std::size_t i) {
+      if (wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
+    };
     if (s.n_asleep == 0) {
       for (std::size_t p = 0; p < np; ++p) pair_who(p);
-      for (std::size_t i = 0; i < n; ++i)
-        if (wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
+      for (std::size_t i = 0; i < n; ++i) wall_who(i);
     } else {
       if (s.held_worst == worst) who = s.held_who;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!s.live[i]) continue;
-        if (!s.asleep[i] && wall_ratio(i) == worst) who = std::min<std::size_t>(who, s.id[i]);
-        for (std::uint32_t p = s.pairs.row_start[i]; p < s.pairs.row_start[i + 1]; ++p)
-          if (!(s.asleep[i] && s.asleep[s.pairs.second[p]])) pair_who(p);
-      }
+      for (std::size_t i = 0; i < n; ++i) unheld(i, wall_who, pair_who);
     }
     d.max_overlap_particle = who == kNobody ? 0 : who;
   }
