@@ -207,10 +207,15 @@ struct SolverState {
   bool live_dirty = true;                // live changed since live_list was built
   std::vector<std::uint8_t> wake;      // set by sum_forces: the force on it changed
   std::vector<std::uint32_t> marked;   // wake_marked()'s list of the marked sleepers
+  std::vector<std::uint32_t> roused;   // wake_marked()'s list of those it woke
   std::vector<std::uint32_t> quiet;    // consecutive quiescent steps, up to sleep_window
   std::vector<Vec3> fc_rest, ext_rest;  // contact and external force when it fell asleep [N]
   std::vector<double> load_limit2;     // (wake_force x its load, Sleep section)^2 [N^2]
   std::vector<Vec3> fw;                // wall force of the last step it was awake [N]
+  // The held pair forces on a sleeping particle summed once (held_sum; 0 while awake): the
+  // passes add this in place of each held pair. A sleeping particle that is not live has
+  // no other force but its wall force: its fc is held_f + fw, set where held_f is.
+  std::vector<Vec3> held_f;            // [N]
   std::size_t n_asleep = 0;
   SleepStats sleep_stats;
   std::uint64_t revision = 0;
@@ -270,9 +275,26 @@ struct SolverState {
   // A sleeping particle's step, its pair forces summed (f): its force now (with its held
   // wall force), marked to wake when that has moved (only a live one's can).
   void hold(std::size_t i, const Vec3& f) {
-    fc[i] = f + fw[i];
+    fc[i] = (f + held_f[i]) + fw[i];
     wake[i] = live[i] && force_moved(i) ? 1 : 0;
   }
+  // held_f[i] from the pairs of i whose partner sleeps too, i first then i second, each in
+  // pair order (the same sum whatever the threads and whoever asks); a sleeping particle
+  // that is not live gets its fc from it.
+  void held_sum(std::size_t i) {
+    Vec3 f{};
+    if (asleep[i]) {
+      for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p)
+        if (asleep[pairs.second[p]]) f += pf[p];
+      for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
+        const std::uint32_t p = pairs.rev_pair[k];
+        if (asleep[pairs.first[p]]) f -= pf[p];
+      }
+      if (!live[i]) fc[i] = f + fw[i];
+    }
+    held_f[i] = f;
+  }
+  void held_sums();  // held_sum of every particle
   void wake_on_forces();
   void wake_marked();
   void fall_asleep();
@@ -311,15 +333,16 @@ namespace {
 
 // The touching pairs of a few consecutive rows, laid out for the contact kernel: one array
 // per component, so that the loop over them is vectorised (the compiler evaluates two or
-// four contacts at once). Each listed pair of the rows is an entry, in row and pair order;
-// an entry that touches is a slot of the batch, a cross pair (its force evaluated before
-// the blocks) is marked kCross, a pair of two sleeping particles (its force held) kHeld.
+// four contacts at once). Each listed pair of the rows that touches or crosses is an entry,
+// in row and pair order; an entry that touches is a slot of the batch, a cross pair (its
+// force evaluated before the blocks) is marked kCross. A pair of two sleeping particles is
+// no entry unless it crosses (its force is held, in held_f).
 // A batch lives on the stack of one call; only the law's per-pair constants (pc) are
 // initialised there.
 template <typename Pair>
 struct PairBatch {
   static constexpr std::uint32_t kSize = 128;  // listed pairs of the rows at most
-  static constexpr std::uint32_t kCross = ~0u, kHeld = ~0u - 1;
+  static constexpr std::uint32_t kCross = ~0u;
   // Entries.
   std::uint32_t pair[kSize], first[kSize], second[kSize], slot[kSize];
   // Slots: in (and the spring, in and out).
@@ -573,10 +596,12 @@ void EngineFor<Law, T>::rebuild() {
   x_build = x;
   ++builds;
   if (compact) ++held_version;
+  if (sleep.enabled) held_f.assign(n, Vec3{});
   if (held) {
     // The live list names slots: the passes of this step need it in the new order.
     mark_live();
     build_live_list();
+    held_sums();
     ++held_version;
   }
 }
@@ -630,9 +655,8 @@ template <bool Sleepers>
 inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
   const std::uint32_t p = crossing[c], i = pairs.first[p], j = pairs.second[p];
   if constexpr (Sleepers) {
-    if (asleep[i] && asleep[j]) {  // held: its force as it was, no torque (both held)
-      cross_f[c] = pf[p];
-      cross_ti[c] = cross_tj[c] = Vec3{};
+    if (asleep[i] && asleep[j]) {  // held: in both particles' held_f, no torque
+      cross_f[c] = cross_ti[c] = cross_tj[c] = Vec3{};
       return;
     }
   }
@@ -656,14 +680,16 @@ inline void EngineFor<Law, T>::cross_pair(std::size_t c, double dt_hist) {
 // when its row is done (every pair (k, i) has k < i), and finish() adds its walls and
 // kicks it. No later row reads i, and no earlier one is left to read it.
 // With Sleepers: a sleeping particle's torque is held (not summed, tc kept), a pair of two
-// sleeping ones adds its held force, and a sleeping particle ends with its wake test.
+// sleeping ones is skipped (held_f has its force), a sleeping particle ends with its wake
+// test, and one that is not live (every partner asleep) is skipped, its force held too.
 template <typename Law, Tangential T>
 template <bool Sleepers>
 void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep) {
   auto held = [&](std::uint32_t i) { return Sleepers && asleep[i]; };
+  auto still = [&](std::uint32_t i) { return Sleepers && asleep[i] && !live[i]; };
   const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
   for (std::uint32_t i = b0; i < b1; ++i) {
-    fc[i] = Vec3{};
+    if (!still(i)) fc[i] = Vec3{};
     if (!held(i)) tc[i] = Vec3{};
   }
   const std::size_t nc = crossing.size();
@@ -689,6 +715,7 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
         continue;
       }
     }
+    if (still(i)) continue;
     const Vec3 x_i = x[i];
     const bool held_i = held(i);
     Vec3 f = fc[i], t = tc[i];
@@ -702,14 +729,10 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
             const std::uint32_t c = next_cross++;
             f += cross_f[c];
             if constexpr (kTorques) t -= cross_ti[c];
-            if (keep) pf[p] = cross_f[c];
+            if (keep && !(held_i && asleep[j])) pf[p] = cross_f[c];
             return;
           }
-          if (held_i && asleep[j]) {  // held
-            f += pf[p];
-            fc[j] -= pf[p];
-            return;
-          }
+          if (held_i && asleep[j]) return;  // held (held_f)
           const PairContact c = contact(i, j, p, x_i - x[j], dt_hist);
           f += c.f.total;
           fc[j] -= c.f.total;
@@ -778,6 +801,19 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
     const Vec3 x_i = x[i];
     const double ri = r[i];
     const bool held_i = Sleepers && asleep[i];
+    if (held_i && !live[i]) {
+      // Asleep and not live: every pair held (held_f). Only its cross pairs are entries, so
+      // that next_cross stays in step.
+      for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
+        bt.pair[n_e] = p;
+        bt.first[n_e] = i;
+        bt.second[n_e] = second[p];
+        bt.slot[n_e] = Batch::kCross;
+        n_e += static_cast<std::uint32_t>(second[p] >= b1);
+      }
+      row_end[i - i0] = n_e;
+      continue;
+    }
     for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
       const std::uint32_t j = second[p];
       const Vec3 d = x_i - x[j];
@@ -787,12 +823,13 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       bt.pair[n_e] = p;
       bt.first[n_e] = i;
       bt.second[n_e] = j;
-      bt.slot[n_e] = crossing_pair ? Batch::kCross : (held_pair ? Batch::kHeld : n_b);
+      bt.slot[n_e] = crossing_pair ? Batch::kCross : n_b;
       // The geometry of the next slot, kept if this pair is it (overwritten if not).
       bt.dx[n_b] = d.x, bt.dy[n_b] = d.y, bt.dz[n_b] = d.z;
       bt.ri[n_b] = ri, bt.rj[n_b] = r[j];
-      // Without a branch: whether a listed pair touches is a coin toss in a packed bed.
-      n_e += static_cast<std::uint32_t>(touch | crossing_pair);
+      // Without a branch: whether a listed pair touches is a coin toss in a packed bed. A
+      // held pair is no entry (held_f has its force) unless it crosses.
+      n_e += static_cast<std::uint32_t>((touch & !held_pair) | crossing_pair);
       n_b += static_cast<std::uint32_t>(touch & !crossing_pair & !held_pair);
       if constexpr (kFriction) xi[p] *= static_cast<double>(touch);
       if (keep && !held_pair) pf[p] = Vec3{};
@@ -801,7 +838,7 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
   }
   for (std::uint32_t e = 0; e < n_e; ++e) {
     const std::uint32_t k = bt.slot[e];
-    if (k == Batch::kCross || k == Batch::kHeld) continue;
+    if (k == Batch::kCross) continue;
     const std::uint32_t i = bt.first[e], j = bt.second[e], p = bt.pair[e];
     const Vec3 dvp = vp[i] - vp[j];
     bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
@@ -826,16 +863,11 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
     Vec3 f = fc[i], t = tc[i];
     for (; e < row_end[i - i0]; ++e) {
       const std::uint32_t k = bt.slot[e], p = bt.pair[e], j = bt.second[e];
-      if (k == Batch::kCross) {  // its force as evaluated, in its place
+      if (k == Batch::kCross) {  // its force as evaluated, in its place (0 if held)
         const std::uint32_t c = next_cross++;
         f += cross_f[c];
         if constexpr (kTorques) t -= cross_ti[c];
-        if (keep) pf[p] = cross_f[c];
-        continue;
-      }
-      if (Sleepers && k == Batch::kHeld) {  // both asleep: the force held
-        f += pf[p];
-        fc[j] -= pf[p];
+        if (keep && !(Sleepers && asleep[i] && asleep[j])) pf[p] = cross_f[c];
         continue;
       }
       const Vec3 fk{bt.fx[k], bt.fy[k], bt.fz[k]};
@@ -849,8 +881,8 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       if constexpr (kFriction) xi[p] = Vec3{bt.xix[k], bt.xiy[k], bt.xiz[k]};
       if (keep) pf[p] = fk;
     }
-    if (Sleepers && asleep[i]) {  // held: its sum is its wake test
-      hold(i, f);
+    if (Sleepers && asleep[i]) {  // held: its sum is its wake test (if live)
+      if (live[i]) hold(i, f);
       continue;
     }
     finish(i, f, t, dt_hist, kick, watch);
@@ -960,10 +992,7 @@ inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
   Vec3 fi{};
   for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
     const std::uint32_t j = pairs.second[p];
-    if (asleep[j]) {
-      fi += pf[p];
-      continue;
-    }
+    if (asleep[j]) continue;  // held (held_f)
     const Vec3 d = x_i - x[j];
     const double rs = ri + r[j];
     pf[p] = Vec3{};
@@ -1052,13 +1081,16 @@ template <typename Law, Tangential T>
   }
 }
 
-// A sleeping particle's force now: its pairs (held or evaluated) and its held wall force.
-// It is marked to wake when that, with the external force, has moved from the one it fell
-// asleep under by more than the tolerance.
+// A sleeping particle's force now: its pairs with awake partners as evaluated, its held
+// pairs (held_f) and its held wall force. It is marked to wake when that, with the
+// external force, has moved from the one it fell asleep under by more than the tolerance.
 template <typename Law, Tangential T>
 inline void EngineFor<Law, T>::asleep_sum(std::size_t i) {
   Vec3 f = fc[i];
-  for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) f -= pf[pairs.rev_pair[k]];
+  for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k) {
+    const std::uint32_t p = pairs.rev_pair[k];
+    if (!asleep[pairs.first[p]]) f -= pf[p];
+  }
   hold(i, f);
 }
 
@@ -1113,6 +1145,7 @@ void SolverState::save(ByteWriter& o) const { image(o, *this); }
 void SolverState::load(ByteReader& in) {
   image(in, *this);
   const std::size_t n = id.size();
+  if (sleep.enabled) held_f.assign(n, Vec3{});
   held_cached = diag_cached = ~std::uint64_t{0};
   blocks_for = 0;
   if (drag && (beta.size() != n || u.size() != n)) throw RunError(in.what() + ": drag arrays of the wrong size");
@@ -1142,6 +1175,13 @@ void SolverState::load(ByteReader& in) {
       !(ptj.empty() || ptj.size() == pairs.size()) || !(pf.empty() || pf.size() == pairs.size()) ||
       (sleep.enabled && pf.size() != pairs.size()))
     throw RunError(in.what() + ": a pair list of another layout");
+  if (n_asleep > 0) held_sums();  // derived, so not in the image
+}
+
+void SolverState::held_sums() {
+  const std::size_t n = x.size();
+#pragma omp parallel for num_threads(nt) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) held_sum(i);
 }
 
 double SolverState::kick_drift() {
@@ -1235,8 +1275,10 @@ void SolverState::wake_on_forces() {
 
 void SolverState::wake_marked() {
   const std::size_t n = x.size();
+  roused.clear();
   auto rouse = [&](std::uint32_t i) {
     if (!asleep[i]) return;
+    roused.push_back(i);
     asleep[i] = 0;
     quiet[i] = 0;
     --n_asleep;
@@ -1259,6 +1301,13 @@ void SolverState::wake_marked() {
       if (touching(p)) rouse(pairs.second[p]);
     for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
       if (touching(pairs.rev_pair[k])) rouse(pairs.first[pairs.rev_pair[k]]);
+  }
+  // The held pairs of the roused are held no more: their partners' sums again.
+  for (std::uint32_t i : roused) {
+    held_sum(i);
+    for (std::uint32_t p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) held_sum(pairs.second[p]);
+    for (std::uint32_t k = pairs.rev_start[i]; k < pairs.rev_start[i + 1]; ++k)
+      held_sum(pairs.first[pairs.rev_pair[k]]);
   }
   live_dirty = true;
   ++revision;
@@ -1295,6 +1344,7 @@ void SolverState::fall_asleep() {
   n_asleep += fell;
   sleep_stats.sleeps += fell;
   mark_live();
+  held_sums();
   ++revision;
   ++held_version;
 }
@@ -1423,6 +1473,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
     s.ext_rest.assign(n, Vec3{});
     s.load_limit2.assign(n, 0.0);
     s.fw.assign(n, Vec3{});
+    s.held_f.assign(n, Vec3{});
   }
   s.start();
 }
