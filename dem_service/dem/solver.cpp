@@ -39,10 +39,11 @@
 // Sleeping particles (Params::sleep; the "Sleeping" section below) are held at rest and
 // not integrated; while none sleeps, every pass is the one described above. On the steps
 // before a look for particles to put to sleep, every pair force is stored (pf) for the
-// pairs that may be held next. While some sleep, with more than half of the particles
-// live, step 3 walks every row as above (a pair of two sleeping particles adding its held
-// force); with fewer, the live particles' pair forces (pf, ptj) are summed per particle in
-// a second pass over them (pair_forces, sum_forces).
+// pairs that may be held next. The held pairs (both particles asleep) of a sleeping
+// particle are summed once, when the held set changes (held_f), and no pass visits them.
+// While some sleep, with more than half of the particles live, step 3 walks every live row
+// as above; with fewer, the live particles' pair forces (pf, ptj) are summed per particle
+// in a second pass over them (pair_forces, sum_forces).
 #include "dem/solver.hpp"
 
 #include <omp.h>
