@@ -687,10 +687,12 @@ template <typename Law, Tangential T>
 template <bool Sleepers>
 void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep) {
   auto held = [&](std::uint32_t i) { return Sleepers && asleep[i]; };
-  auto still = [&](std::uint32_t i) { return Sleepers && asleep[i] && !live[i]; };
+  // Asleep and not live: every pair of it held, so its row is not walked and its force is
+  // held whole (held_sum).
+  auto held_whole = [&](std::uint32_t i) { return Sleepers && asleep[i] && !live[i]; };
   const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
   for (std::uint32_t i = b0; i < b1; ++i) {
-    if (!still(i)) fc[i] = Vec3{};
+    if (!held_whole(i)) fc[i] = Vec3{};
     if (!held(i)) tc[i] = Vec3{};
   }
   const std::size_t nc = crossing.size();
@@ -716,7 +718,7 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
         continue;
       }
     }
-    if (still(i)) continue;
+    if (held_whole(i)) continue;
     const Vec3 x_i = x[i];
     const bool held_i = held(i);
     Vec3 f = fc[i], t = tc[i];
@@ -803,8 +805,8 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
     const double ri = r[i];
     const bool held_i = Sleepers && asleep[i];
     if (held_i && !live[i]) {
-      // Asleep and not live: every pair held (held_f). Only its cross pairs are entries, so
-      // that next_cross stays in step.
+      // Held whole (fused_block): every pair held (held_f). Only its cross pairs are
+      // entries, so that next_cross stays in step.
       for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
         bt.pair[n_e] = p;
         bt.first[n_e] = i;
