@@ -279,6 +279,9 @@ struct SolverState {
     fc[i] = (f + held_f[i]) + fw[i];
     wake[i] = live[i] && force_moved(i) ? 1 : 0;
   }
+  // Asleep with no awake listed partner: every pair of it held, so no pass walks its row and
+  // its force is held whole (held_f + fw, set by held_sum).
+  bool held_whole(std::size_t i) const { return asleep[i] && !live[i]; }
   // held_f[i] from the pairs of i whose partner sleeps too, i first then i second, each in
   // pair order (the same sum whatever the threads and whoever asks); a sleeping particle
   // that is not live gets its fc from it.
@@ -291,7 +294,7 @@ struct SolverState {
         const std::uint32_t p = pairs.rev_pair[k];
         if (asleep[pairs.first[p]]) f -= pf[p];
       }
-      if (!live[i]) fc[i] = f + fw[i];
+      if (held_whole(i)) fc[i] = f + fw[i];
     }
     held_f[i] = f;
   }
@@ -422,8 +425,9 @@ class EngineFor final : public LawEngine {
   void rebuild();
   // The contact forces, walls and (kick) the second half kick in one pass (step 3 above);
   // `keep`: the pair forces are stored too (pf; sleeping only). With some particles asleep
-  // (Sleepers), every row is walked: held pairs add their held force, a sleeping particle's
-  // sum is its wake test (as asleep_sum), and (keep) every other pair force is stored.
+  // (Sleepers), every row but those held whole is walked: held pairs are skipped (held_f), a
+  // live sleeping particle's sum is its wake test (as asleep_sum), and (keep) every other
+  // pair force is stored.
   void forces(double dt_hist, bool kick, bool keep);
   template <bool Sleepers>
   void cross_pair(std::size_t c, double dt_hist);
@@ -687,12 +691,10 @@ template <typename Law, Tangential T>
 template <bool Sleepers>
 void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bool watch, bool keep) {
   auto held = [&](std::uint32_t i) { return Sleepers && asleep[i]; };
-  // Asleep and not live: every pair of it held, so its row is not walked and its force is
-  // held whole (held_sum).
-  auto held_whole = [&](std::uint32_t i) { return Sleepers && asleep[i] && !live[i]; };
+  auto whole = [&](std::uint32_t i) { return Sleepers && held_whole(i); };
   const std::uint32_t b0 = block_start[b], b1 = block_start[b + 1];
   for (std::uint32_t i = b0; i < b1; ++i) {
-    if (!held_whole(i)) fc[i] = Vec3{};
+    if (!whole(i)) fc[i] = Vec3{};
     if (!held(i)) tc[i] = Vec3{};
   }
   const std::size_t nc = crossing.size();
@@ -718,7 +720,7 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
         continue;
       }
     }
-    if (held_whole(i)) continue;
+    if (whole(i)) continue;
     const Vec3 x_i = x[i];
     const bool held_i = held(i);
     Vec3 f = fc[i], t = tc[i];
@@ -804,9 +806,9 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
     const Vec3 x_i = x[i];
     const double ri = r[i];
     const bool held_i = Sleepers && asleep[i];
-    if (held_i && !live[i]) {
-      // Held whole (fused_block): every pair held (held_f). Only its cross pairs are
-      // entries, so that next_cross stays in step.
+    if (Sleepers && held_whole(i)) {
+      // Every pair held (held_f): only its cross pairs are entries, so that next_cross
+      // stays in step.
       for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
         bt.pair[n_e] = p;
         bt.first[n_e] = i;
