@@ -133,5 +133,88 @@ TEST(Conservation, FreeClusterConservesLinearAndAngularMomentum) {
   EXPECT_GT(std::fabs(sp1 - sp), 1e-3 * sp);
 }
 
+TEST(Conservation, ABigGrainAmongSmallOnesConservesEnergyOnOneAndTwoThreads) {
+  // One grain of 8 mm radius at the centre of a 3 cm box of 1 mm grains (a lattice at
+  // spacing 2.04 r, the points within R + 1.02 r of the centre left out), all with random
+  // velocities (0.2 m/s rms per axis), e = 1, mu = 0, the six walls, no gravity. About 230
+  // small grains lie within R + r + skin of the big one (skin 0.1 x its diameter): more
+  // listed pairs than a batch of the force pass holds (128), so the big grain's row (it
+  // is first in its cell, which holds the whole box) goes through the pass for long rows
+  // (walk_row; 264 listed pairs in the first row, seen with a print, not committed).
+  // A pair that pass dropped or counted twice would leave its overlap energy (k delta^2 / 2,
+  // computed here over every pair, O(N^2)) unbalanced by the motion: O(1) of the kinetic
+  // energy, not the bound below.
+  // Step t_c / 200 of two small grains: the error of velocity Verlet per contact that opens
+  // or closes in a step goes as (omega dt)^2, 100 times below the t_c / 20 of the
+  // settle, whose 1.3e-3 over 1e5 steps (measured for the test above) scales to about 1e-5 here over
+  // 1e4 steps of five times the grains (a random walk: sqrt(5 / 10)); measured 1.2e-6, bound
+  // 1e-5. With the force of the long row's pairs left off their second grain for half of
+  // them (a mutation, not committed) the error was 51 times the kinetic energy.
+  const double r = 1e-3, big = 8e-3, box = 0.03;
+  const Vec3 centre{box / 2, box / 2, box / 2};
+  LatticeSpec lattice;
+  lattice.hi = {box, box, box};
+  lattice.spacing = 2.04 * r;
+  Lcg rng{11};
+  std::vector<Particle> ps{particle(centre, {0.1, -0.05, 0.02}, big)};
+  std::size_t near = 0;
+  for (const Vec3& x : lattice_positions(lattice)) {
+    const double d = norm(x - centre);
+    if (d < big + 1.02 * r) continue;
+    near += d < big + r + 0.2 * big;
+    ps.push_back(particle(x, {0.7 * rng.next(), 0.7 * rng.next(), 0.7 * rng.next()}, r));
+  }
+  ASSERT_GT(near, 128u);
+  ASSERT_GE(ps.size(), 2048u);  // enough for the solver to run threaded
+  Params p;
+  p.gravity = Vec3{};
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {box, box, box};
+  p.contact.restitution = 1.0;
+  p.contact.friction = 0.0;
+  p.dt = analytic_contact_time(p.contact.k_n, 1.0, sphere_mass(r) / 2) / 200.0;
+
+  auto energies = [&](const Solver& s, double& kinetic) {
+    const std::vector<Vec3> x = s.positions(), v = s.velocities();
+    const std::vector<double> rad = s.radii(), mass = s.masses();
+    kinetic = 0.0;
+    double e = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      kinetic += 0.5 * mass[i] * dot(v[i], v[i]);  // no friction: the spins stay zero
+      for (int a = 0; a < 3; ++a) {  // walls
+        const double lo = rad[i] - x[i][a], hi = rad[i] - (box - x[i][a]);
+        if (lo > 0) e += 0.5 * p.contact.k_n * lo * lo;
+        if (hi > 0) e += 0.5 * p.contact.k_n * hi * hi;
+      }
+      for (std::size_t j = i + 1; j < x.size(); ++j) {
+        const double delta = rad[i] + rad[j] - norm(x[i] - x[j]);
+        if (delta > 0) e += 0.5 * p.contact.k_n * delta * delta;
+      }
+    }
+    return e + kinetic;
+  };
+  p.threads = 1;
+  Solver one(p, ps);
+  double k0 = 0.0;
+  const double e0 = energies(one, k0);
+  double worst = 0.0, k = 0.0;
+  for (int chunk = 0; chunk < 10; ++chunk) {
+    one.advance(1000);
+    worst = std::max(worst, std::fabs(energies(one, k) - e0));
+  }
+  EXPECT_LT(worst / k0, 1e-5);
+  // The big grain was hit: its velocity changed.
+  const Vec3 v_big = one.velocities()[0];
+  EXPECT_GT(norm(v_big - Vec3{0.1, -0.05, 0.02}), 1e-3);
+  EXPECT_GT(one.diagnostics().mean_contacts, 0.05);
+  // Two threads: the long row in the first of two blocks, its pairs into the second
+  // evaluated first, summed in the same order.
+  p.threads = 2;
+  Solver two(p, ps);
+  two.advance(10000);
+  EXPECT_TRUE(test::same_bits(one.positions(), two.positions()));
+  EXPECT_TRUE(test::same_bits(one.velocities(), two.velocities()));
+}
+
 }  // namespace
 }  // namespace cgc::dem
