@@ -8,3 +8,7 @@ target_compile_definitions(bench_dem PRIVATE CGC_BENCH_CACHE_DIR="${CMAKE_CURREN
 # bench/dem/peers/run: one timed window of dem::Solver on a bed from a LAMMPS data file.
 add_executable(cgc_window peers/cgc_window.cpp)
 target_link_libraries(cgc_window PRIVATE dem_core cgc_core cgc_warnings)
+# The cost of an OpenMP fork/join and a barrier on 2 threads (the hand-overs of a DEM step).
+cgc_add_bench(bench_omp_sync
+  SOURCES omp_sync.cpp
+  LIBS OpenMP::OpenMP_CXX)

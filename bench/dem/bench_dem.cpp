@@ -18,7 +18,10 @@
 //   bench_dem --benchmark_filter=Neighbour  a full neighbour-list build
 //   bench_dem --benchmark_filter=Memory     bytes per grain at up to 10^7 grains
 //
-// items_per_second is particle-steps per second.
+// items_per_second is particle-steps per second of wall time (UseRealTime): Google
+// Benchmark's default divides by the main thread's CPU time, which leaves out the time it
+// sleeps at a barrier waiting for the other threads (OMP_WAIT_POLICY=PASSIVE), and so
+// overstated every rate on two threads until 2026-12-17.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -155,6 +158,7 @@ BENCHMARK(BM_Step)
     ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}, {1, 2}, {0}})
     ->ArgsProduct({{0, 1}, {1, 2}, {1}, {0}, {1}})
     ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
     ->MinTime(2.0);
 
 // Free flight: 10,648 grains of 6 mm on a lattice 5 diameters apart (22^3 in a 66 cm box),
@@ -186,7 +190,8 @@ void BM_FreeFlight(benchmark::State& state) {
 BENCHMARK(BM_FreeFlight)
     ->ArgNames({"threads", "walls"})
     ->ArgsProduct({{1, 2}, {0, 1}})
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // A full neighbour-list build (grid, sort, pair list) on a bed; args: size, threads.
 void BM_NeighbourBuild(benchmark::State& state) {
@@ -219,7 +224,8 @@ void BM_NeighbourBuild(benchmark::State& state) {
 BENCHMARK(BM_NeighbourBuild)
     ->ArgNames({"size", "threads"})
     ->ArgsProduct({{0, 2}, {1, 2}})
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The process's resident memory now [bytes] (Linux /proc/self/statm).
 double resident_bytes() {

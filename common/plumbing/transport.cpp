@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -43,8 +44,9 @@ void apply_options(zmq::socket_t& s, const LinkOptions& o) {
   // A last Error or Shutdown still goes out when the process closes right after sending.
   s.set(zmq::sockopt::linger, 1000);
   s.set(zmq::sockopt::heartbeat_ivl, static_cast<int>(o.heartbeat_interval.count()));
-  s.set(zmq::sockopt::heartbeat_timeout, static_cast<int>(o.heartbeat_timeout.count()));
-  s.set(zmq::sockopt::heartbeat_ttl, static_cast<int>(o.heartbeat_timeout.count()));
+  const int timeout = static_cast<int>(o.effective_heartbeat_timeout().count());
+  s.set(zmq::sockopt::heartbeat_timeout, timeout);
+  s.set(zmq::sockopt::heartbeat_ttl, timeout);
   // Kernel buffers that hold a whole particle message: a 300k-particle State is 14 MB,
   // and with the default ~200 kB buffers every message costs hundreds of wake-ups.
   s.set(zmq::sockopt::sndbuf, 8 << 20);
@@ -207,9 +209,17 @@ void decode(const zmq::message_t& msg, std::uint64_t& last_sequence, Incoming& i
 
 }  // namespace
 
+Millis LinkOptions::effective_heartbeat_timeout() const {
+  constexpr std::int64_t kFree = std::int64_t{64} << 20;  // [bytes]
+  constexpr double kSlowest = 50e6;                        // [bytes/s]
+  if (max_message_bytes >= kWireLimitBytes || max_message_bytes <= kFree) return heartbeat_timeout;
+  const double extra = static_cast<double>(max_message_bytes - kFree) / kSlowest;
+  return heartbeat_timeout + Millis{static_cast<Millis::rep>(std::ceil(extra * 1000.0))};
+}
+
 void keep_large_blocks_in_heap() {
   mallopt(M_MMAP_THRESHOLD, 512 << 20);  // allocate up to 512 MiB from the heap
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and keep up to 1 GiB of free heap
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);  // and keep up to 128 MiB of free heap
 }
 
 std::uint64_t largest_message_bytes(std::uint64_t particles, std::uint64_t cells, std::uint64_t other_doubles) {
@@ -389,7 +399,7 @@ ServiceSocket::ServiceSocket(const std::string& endpoint, const std::string& rol
   socket_->set(zmq::sockopt::routing_id, role);
   // A DEALER blocks a send while it has no connection (ZeroMQ does not reconnect after
   // refusing an oversized message): give up after the heartbeat timeout instead.
-  socket_->set(zmq::sockopt::sndtimeo, static_cast<int>(options.heartbeat_timeout.count()));
+  socket_->set(zmq::sockopt::sndtimeo, static_cast<int>(options.effective_heartbeat_timeout().count()));
   if (options.curve.enabled()) {
     socket_->set(zmq::sockopt::curve_serverkey, options.curve.server_key);
     socket_->set(zmq::sockopt::curve_publickey, options.curve.public_key);

@@ -75,6 +75,13 @@ struct LinkOptions {
   /// ZMQ_MAXMSGSIZE: ZeroMQ drops the connection of a peer whose next frame announces more
   /// bytes, before taking any of it into memory (reported as a lost peer).
   std::int64_t max_message_bytes = kWireLimitBytes;
+  /// The heartbeat timeout the link runs with: heartbeat_timeout, plus, for a limit below
+  /// the wire's (a scene's largest message, --max-message), the time its bytes beyond the
+  /// first 64 MiB take at 50 MB/s. A heartbeat's answer waits behind a message in transit,
+  /// so a link carrying a message that takes longer than the timeout to pass was dropped:
+  /// the 880 MB DemSetup of 10^7 grains (about 4 s over ipc here). Scenes whose messages
+  /// stay within 64 MiB (600,000 grains) keep 2.5 s; 10^7 grains get 21 s.
+  Millis effective_heartbeat_timeout() const;
 };
 
 /// Counts the bytes and time spent moving messages (for summary.json).

@@ -174,15 +174,17 @@ constexpr double kMaxCouplingSteps = 1e12;
 
 /// The estimated resident memory of a run's three processes [bytes], checked at --check
 /// against what the machine has (all three run on it under scripts/run). Per particle
-/// and per cell, from measured runs with room to spare: the DEM held 411 MB for the
-/// 291,914 grains of the 2 mm bed (1.4 kB each, contacts and neighbour lists included;
-/// docs/STUDY.md); the coupler holds the particle state, forces, mapping weights and
-/// its messages; the fluid its fields and the multigrid's levels.
+/// and per cell, from measured runs with room to spare: dem_service peaked at 939 bytes a
+/// grain (VmHWM, 1,037,400 grains of the tiled 6 mm bed agitated so that the neighbour list
+/// is rebuilt, 2026-12-17; docs/SCALING.md), so 1.2 kB; the coupler holds the particle
+/// state, forces, mapping weights and its messages (459 bytes a grain in that DEM-only
+/// run; 1 kB leaves room for the gas's mapping); the fluid its fields and the multigrid's
+/// levels.
 struct MemoryEstimate {
   struct Rate {
     double per_particle, per_cell;  ///< [bytes]
   };
-  static constexpr Rate kCoupler{1000.0, 400.0}, kDem{2000.0, 0.0}, kFluid{0.0, 1000.0};
+  static constexpr Rate kCoupler{1000.0, 400.0}, kDem{1200.0, 0.0}, kFluid{0.0, 1000.0};
   static constexpr double kFixed = 32.0 * 1024 * 1024;  ///< a process with no data [bytes]
   double coupler = 0.0, dem = 0.0, fluid = 0.0;         ///< [bytes]
   double total() const { return coupler + dem + fluid; }

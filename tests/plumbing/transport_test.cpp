@@ -126,6 +126,19 @@ TEST(Transport, ReceiveDeadlineExpires) {
   EXPECT_GE(waited, 0.14);  // it did wait; an upper bound would be a timing assertion
 }
 
+TEST(Transport, TheHeartbeatTimeoutCoversTheLargestMessageOfTheLink) {
+  // A heartbeat's answer waits behind a message in transit: the 880 MB DemSetup of a
+  // 9,969,414-grain scene (largest message 1,007,959,454 bytes) took about 4 s over ipc
+  // here and the 2.5 s timeout dropped the link. The timeout grows by the bytes beyond
+  // 64 MiB at 50 MB/s: (1,007,959,454 - 67,108,864) / 5e7 = 18.817 s, 18,818 ms rounded up.
+  LinkOptions o;
+  EXPECT_EQ(o.effective_heartbeat_timeout().count(), 2500);  // no limit told: as before
+  o.max_message_bytes = std::int64_t{64} << 20;
+  EXPECT_EQ(o.effective_heartbeat_timeout().count(), 2500);  // 600,000 grains: as before
+  o.max_message_bytes = 1'007'959'454;
+  EXPECT_EQ(o.effective_heartbeat_timeout().count(), 2500 + 18'818);
+}
+
 TEST(Transport, ClosedPeerIsReportedLostOverIpc) {
   // ipc:// (a real socket file), since inproc pipes do not report disconnects.
   const std::string path = "/tmp/" + unique_endpoint("") + ".sock";

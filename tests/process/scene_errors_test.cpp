@@ -37,7 +37,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"list_entry", "particles.list.1.diameter=-0.006", "particles.list[1].diameter: -0.006 is out of range; allowed (0, 10] m"},
         BadScene{"drag_law", "coupling.drag_law=stokes", "coupling.drag_law: 'stokes' is not one of"},
         // Sizes and counts the run could not hold: refused here, not by std::bad_alloc or a
-        // wrapped 64-bit count later (a 10^8 fill needs an estimated 280 GiB).
+        // wrapped 64-bit count later (a 10^8 fill needs an estimated 205 GiB).
         BadScene{"coupling_steps_overflow", "coupling.interval=1e-300",
                  "coupling.interval: 1e-300 s gives 3e+300 coupling steps over run.duration = 3 s; allowed at most 1e+12"},
         BadScene{"fill_of_1e8", "particles.fill={diameter: 0.002, count: 100000000}",
