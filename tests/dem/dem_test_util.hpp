@@ -37,6 +37,18 @@ inline Params free_space() {
   return p;
 }
 
+/// Paper parameters, no gravity, the six walls of the cube [0, box]^3, elastic (e = 1) and
+/// frictionless; dt unset.
+inline Params elastic_box(double box) {
+  Params p;
+  p.gravity = Vec3{};
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {box, box, box};
+  p.contact.restitution = 1.0;
+  p.contact.friction = 0.0;
+  return p;
+}
+
 /// Deterministic uniform numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
 struct Lcg {
   unsigned long long s;

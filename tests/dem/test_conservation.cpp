@@ -166,12 +166,7 @@ TEST(Conservation, ABigGrainAmongSmallOnesConservesEnergyOnOneAndTwoThreads) {
   }
   ASSERT_GT(near, 128u);
   ASSERT_GE(ps.size(), 2048u);  // enough for the solver to run threaded
-  Params p;
-  p.gravity = Vec3{};
-  p.walls.lo = {0, 0, 0};
-  p.walls.hi = {box, box, box};
-  p.contact.restitution = 1.0;
-  p.contact.friction = 0.0;
+  Params p = test::elastic_box(box);
   p.dt = analytic_contact_time(p.contact.k_n, 1.0, sphere_mass(r) / 2) / 200.0;
 
   auto energies = [&](const Solver& s, double& kinetic) {

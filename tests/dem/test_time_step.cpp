@@ -176,12 +176,7 @@ TEST(TimeStep, DensePackingStaysBoundedAtTheBound) {
   lattice.seed = 11;
   std::vector<Particle> ps;
   for (const Vec3& x : lattice_positions(lattice)) ps.push_back(particle(x, {}, 1.005 * r));
-  Params p;
-  p.gravity = Vec3{};
-  p.walls.lo = {0, 0, 0};
-  p.walls.hi = {box, box, box};
-  p.contact.restitution = 1.0;
-  p.contact.friction = 0.0;
+  Params p = test::elastic_box(box);
   p.dt = 0.99 * stable_time_step(p, ps);
   Solver s(p, ps);
   const Diagnostics d0 = s.diagnostics();
