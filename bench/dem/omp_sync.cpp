@@ -1,7 +1,7 @@
 // What one OpenMP hand-over costs on this machine: an empty parallel region (fork and
-// join) and a barrier inside one region, on 2 threads. The DEM step holds two regions
-// and one barrier (kick and drift; the pairs that cross into another thread's block, then
-// the blocks), so these figures times three are the floor of its two-thread step.
+// join) and a barrier inside one region, on 2 threads. A two-thread DEM step holds two
+// regions (kick and drift; the force pass) and one barrier (between the pairs that cross
+// into another thread's block and the blocks): two fork/joins and a barrier a step.
 // Run under the environment of a run (scripts/run exports OMP_WAIT_POLICY=PASSIVE:
 // a waiting thread sleeps, and each hand-over wakes it) and without it (threads spin):
 //   OMP_WAIT_POLICY=PASSIVE build/bench/dem/bench_omp_sync

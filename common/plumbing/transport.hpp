@@ -77,9 +77,10 @@ struct LinkOptions {
   std::int64_t max_message_bytes = kWireLimitBytes;
   /// The heartbeat timeout the link runs with: heartbeat_timeout, plus, for a limit below
   /// the wire's (a scene's largest message, --max-message), the time its bytes beyond the
-  /// first 64 MiB take at 50 MB/s. A heartbeat's answer waits behind a message in transit,
+  /// first 64 MiB take at 50 MB/s (ipc here passed about 180 MB/s, gigabit Ethernet carries
+  /// 117: the rest is margin for a loaded host). A heartbeat's answer waits behind a message in transit,
   /// so a link carrying a message that takes longer than the timeout to pass was dropped:
-  /// the 880 MB DemSetup of 10^7 grains (about 4 s over ipc here). Scenes whose messages
+  /// the 880 MB DemSetup of 10^7 grains (about 5 s over ipc here). Scenes whose messages
   /// stay within 64 MiB (600,000 grains) keep 2.5 s; 10^7 grains get 21 s.
   Millis effective_heartbeat_timeout() const;
 };

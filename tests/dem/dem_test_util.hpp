@@ -49,6 +49,32 @@ inline Params elastic_box(double box) {
   return p;
 }
 
+/// The energy of the particles of `s` in the box [0, box]^3 with its six walls, formed
+/// here from the public state: kinetic and rotational (I = 2/5 m r^2, m of density kRho),
+/// m g y, and k_n delta^2 / 2 over every overlap with a wall and between every two
+/// particles (O(N^2)). `kinetic` gets the kinetic and rotational part.
+inline double box_energy(const Solver& s, double k_n, double box, double g, double& kinetic) {
+  const std::vector<Vec3> x = s.positions(), v = s.velocities(), w = s.angular_velocities();
+  const std::vector<double> r = s.radii();
+  kinetic = 0.0;
+  double e = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double m = sphere_mass(r[i]), inertia = 0.4 * m * r[i] * r[i];
+    kinetic += 0.5 * m * dot(v[i], v[i]) + 0.5 * inertia * dot(w[i], w[i]);
+    e += m * g * x[i].y;
+    for (int a = 0; a < 3; ++a) {  // walls
+      const double lo = r[i] - x[i][a], hi = r[i] - (box - x[i][a]);
+      if (lo > 0) e += 0.5 * k_n * lo * lo;
+      if (hi > 0) e += 0.5 * k_n * hi * hi;
+    }
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double delta = r[i] + r[j] - norm(x[i] - x[j]);
+      if (delta > 0) e += 0.5 * k_n * delta * delta;
+    }
+  }
+  return e + kinetic;
+}
+
 /// Deterministic uniform numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
 struct Lcg {
   unsigned long long s;

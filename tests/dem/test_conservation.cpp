@@ -51,26 +51,7 @@ TEST(Conservation, ElasticFrictionlessDenseBoxConservesEnergy) {
   p.dt = analytic_contact_time(p.contact.k_n, 1.0, m / 2) / 1000.0;
   Solver s(p, ps);
 
-  auto energies = [&](double& kinetic) {
-    const std::vector<Vec3> x = s.positions(), v = s.velocities(), w = s.angular_velocities();
-    const double inertia = 0.4 * m * r * r;
-    kinetic = 0.0;
-    double e = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      kinetic += 0.5 * m * dot(v[i], v[i]) + 0.5 * inertia * dot(w[i], w[i]);
-      e += m * kG * x[i].y;
-      for (int a = 0; a < 3; ++a) {  // walls
-        const double lo = r - x[i][a], hi = r - (box - x[i][a]);
-        if (lo > 0) e += 0.5 * p.contact.k_n * lo * lo;
-        if (hi > 0) e += 0.5 * p.contact.k_n * hi * hi;
-      }
-      for (std::size_t j = i + 1; j < x.size(); ++j) {
-        const double delta = 2 * r - norm(x[i] - x[j]);
-        if (delta > 0) e += 0.5 * p.contact.k_n * delta * delta;
-      }
-    }
-    return e + kinetic;
-  };
+  auto energies = [&](double& kinetic) { return test::box_energy(s, p.contact.k_n, box, kG, kinetic); };
   double k0 = 0.0;
   const double e0 = energies(k0);
   double worst = 0.0, k = 0.0;
@@ -136,19 +117,19 @@ TEST(Conservation, FreeClusterConservesLinearAndAngularMomentum) {
 TEST(Conservation, ABigGrainAmongSmallOnesConservesEnergyOnOneAndTwoThreads) {
   // One grain of 8 mm radius at the centre of a 3 cm box of 1 mm grains (a lattice at
   // spacing 2.04 r, the points within R + 1.02 r of the centre left out), all with random
-  // velocities (0.2 m/s rms per axis), e = 1, mu = 0, the six walls, no gravity. About 230
-  // small grains lie within R + r + skin of the big one (skin 0.1 x its diameter): more
-  // listed pairs than a batch of the force pass holds (128), so the big grain's row (it
-  // is first in its cell, which holds the whole box) goes through the pass for long rows
-  // (walk_row; 264 listed pairs in the first row, seen with a print, not committed).
+  // velocities (0.2 m/s rms per axis), e = 1, mu = 0, the six walls, no gravity. 264 small
+  // grains lie within R + r + skin of the big one (skin 0.1 x its diameter): more listed
+  // pairs than a batch of the force pass holds (128), so the big grain's row (it is first
+  // in its cell, which holds the whole box) goes through the pass for long rows
+  // (walk_row; its 264 listed pairs seen with a print, not committed).
   // A pair that pass dropped or counted twice would leave its overlap energy (k delta^2 / 2,
   // computed here over every pair, O(N^2)) unbalanced by the motion: O(1) of the kinetic
   // energy, not the bound below.
   // Step t_c / 200 of two small grains: the error of velocity Verlet per contact that opens
   // or closes in a step goes as (omega dt)^2, 100 times below the t_c / 20 of the
-  // settle, whose 1.3e-3 over 1e5 steps (measured for the test above) scales to about 1e-5 here over
-  // 1e4 steps of five times the grains (a random walk: sqrt(5 / 10)); measured 1.2e-6, bound
-  // 1e-5. With the force of the long row's pairs left off their second grain for half of
+  // settle, whose 1.3e-3 over 1e5 steps (measured for the test above) scales to about
+  // 1e-5 here over 1e4 steps of five times the grains (a random walk: sqrt(5 / 10));
+  // measured 1.2e-6, bound 1e-5. With the force of the long row's pairs left off their second grain for half of
   // them (a mutation, not committed) the error was 51 times the kinetic energy.
   const double r = 1e-3, big = 8e-3, box = 0.03;
   const Vec3 centre{box / 2, box / 2, box / 2};
@@ -170,23 +151,7 @@ TEST(Conservation, ABigGrainAmongSmallOnesConservesEnergyOnOneAndTwoThreads) {
   p.dt = analytic_contact_time(p.contact.k_n, 1.0, sphere_mass(r) / 2) / 200.0;
 
   auto energies = [&](const Solver& s, double& kinetic) {
-    const std::vector<Vec3> x = s.positions(), v = s.velocities();
-    const std::vector<double> rad = s.radii(), mass = s.masses();
-    kinetic = 0.0;
-    double e = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      kinetic += 0.5 * mass[i] * dot(v[i], v[i]);  // no friction: the spins stay zero
-      for (int a = 0; a < 3; ++a) {  // walls
-        const double lo = rad[i] - x[i][a], hi = rad[i] - (box - x[i][a]);
-        if (lo > 0) e += 0.5 * p.contact.k_n * lo * lo;
-        if (hi > 0) e += 0.5 * p.contact.k_n * hi * hi;
-      }
-      for (std::size_t j = i + 1; j < x.size(); ++j) {
-        const double delta = rad[i] + rad[j] - norm(x[i] - x[j]);
-        if (delta > 0) e += 0.5 * p.contact.k_n * delta * delta;
-      }
-    }
-    return e + kinetic;
+    return test::box_energy(s, p.contact.k_n, box, 0.0, kinetic);
   };
   p.threads = 1;
   Solver one(p, ps);

@@ -128,7 +128,7 @@ TEST(Transport, ReceiveDeadlineExpires) {
 
 TEST(Transport, TheHeartbeatTimeoutCoversTheLargestMessageOfTheLink) {
   // A heartbeat's answer waits behind a message in transit: the 880 MB DemSetup of a
-  // 9,969,414-grain scene (largest message 1,007,959,454 bytes) took about 4 s over ipc
+  // 9,969,414-grain scene (largest message 1,007,959,454 bytes) took about 5 s over ipc
   // here and the 2.5 s timeout dropped the link. The timeout grows by the bytes beyond
   // 64 MiB at 50 MB/s: (1,007,959,454 - 67,108,864) / 5e7 = 18.817 s, 18,818 ms rounded up.
   LinkOptions o;
