@@ -86,7 +86,7 @@ void DemService::restore(std::string_view image, plumbing::Reply& answer) {
   in.get(sent_removed_);
   if (sent_removed_ > solver_->removed().size()) throw RunError("the dem_service checkpoint reports removals the solver has not made");
   const std::size_t n = solver_->size();
-  for (auto* a : {&position_, &velocity_}) in.get(*a, n, "particles");
+  for (auto* a : {&position_, &velocity_}) in.get(*a, keeps_particles() ? n : 0, "particles");
   in.get(held_.force);
   in.get(held_.gas_velocity);
   in.get(radius_, n, "radii");
@@ -125,19 +125,33 @@ void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_
     return;
   }
   sent_revision_ = solver_->revision();
-  position_ = solver_->positions();
-  velocity_ = solver_->velocities();
-  answer.arrays.emplace_back(wire::State::kPositionFieldNumber, position_);
-  answer.arrays.emplace_back(wire::State::kVelocityFieldNumber, velocity_);
+  if (keeps_particles()) {  // the next partial answer is told against these
+    position_ = solver_->positions();
+    velocity_ = solver_->velocities();
+    answer.arrays.emplace_back(wire::State::kPositionFieldNumber, position_);
+    answer.arrays.emplace_back(wire::State::kVelocityFieldNumber, velocity_);
+  } else {
+    add_streamed(answer, wire::State::kPositionFieldNumber, dem::Solver::ById::kPosition);
+    add_streamed(answer, wire::State::kVelocityFieldNumber, dem::Solver::ById::kVelocity);
+  }
   if (with_radii) {
     radius_ = solver_->radii();
     answer.arrays.emplace_back(wire::State::kRadiusFieldNumber, radius_);
   }
-  if (with_angular_velocity) {
-    angular_velocity_ = solver_->angular_velocities();
-    answer.arrays.emplace_back(wire::State::kAngularVelocityFieldNumber, angular_velocity_);
-  }
+  if (with_angular_velocity)
+    add_streamed(answer, wire::State::kAngularVelocityFieldNumber, dem::Solver::ById::kAngularVelocity);
   fill_bulk(*st);
+}
+
+bool DemService::keeps_particles() const { return solver_->params().sleep.enabled; }
+
+void DemService::add_streamed(plumbing::Reply& answer, int field, dem::Solver::ById what) const {
+  const dem::Solver* solver = solver_.get();
+  answer.arrays.emplace_back(field, 3 * solver->size(), [solver, what](const plumbing::ArrayField::Sink& sink) {
+    solver->stream(what, [&](std::span<const Vec3> block) {
+      sink(std::span<const double>(&block.data()->x, 3 * block.size()));
+    });
+  });
 }
 
 bool DemService::take_changes(bool none) {

@@ -19,7 +19,7 @@ class DemService final : public plumbing::ServiceHandler {
   void setup(const cgcosim::wire::Setup& setup, plumbing::Reply& answer) override;
   void accept(const plumbing::Envelope& data) override;
   void advance(Tick from, const cgcosim::wire::Advance& request, plumbing::Reply& answer) override;
-  std::string checkpoint_format() const override { return "dem_service 2"; }
+  std::string checkpoint_format() const override { return "dem_service 3"; }
   /// The solver's image (dem::Solver::save) and what this adapter keeps between messages:
   /// the particles as the coupler knows them (for partial answers) and the last forces.
   std::string checkpoint() const override;
@@ -30,8 +30,15 @@ class DemService final : public plumbing::ServiceHandler {
   void fill_state(plumbing::Reply& answer, bool with_radii, bool with_angular_velocity, bool may_be_partial);
   std::unique_ptr<dem::Solver> solver_;
   std::uint64_t sent_revision_ = 0;  ///< solver revision at the last State
-  /// By particle id: the particles as the coupler knows them (the last State and those before).
-  std::vector<Vec3> position_, velocity_, angular_velocity_;
+  /// By particle id: the particles as the coupler knows them (the last State and those
+  /// before), kept only where partial answers are told against them (keeps_particles).
+  std::vector<Vec3> position_, velocity_;
+  /// Partial answers need the particles as last sent: with sleeping only (a bed with
+  /// nobody asleep sends everything, streamed from the solver without a copy).
+  bool keeps_particles() const;
+  /// Adds the solver's by-id array `what` to `answer` as field `field`, written into the
+  /// frame from the solver's memory as it is sent.
+  void add_streamed(plumbing::Reply& answer, int field, dem::Solver::ById what) const;
   /// The partial answer: ids that changed since the last State, and their new values.
   std::vector<std::uint32_t> changed_;
   std::vector<Vec3> changed_position_, changed_velocity_;

@@ -164,7 +164,17 @@ zmq::message_t encode(const Envelope& e, std::span<const ArrayField> arrays) {
       const std::size_t bytes = a.count * sizeof(double);
       out.WriteTag(tag(a.field));
       out.WriteVarint64(bytes);
-      out.WriteRaw(a.data, static_cast<int>(bytes));
+      if (a.data != nullptr) {
+        out.WriteRaw(a.data, static_cast<int>(bytes));
+        continue;
+      }
+      std::size_t given = 0;
+      a.source([&](std::span<const double> block) {
+        given += block.size();
+        CGC_ASSERT(given <= a.count, "an ArrayField's source gave more doubles than it said");
+        out.WriteRaw(block.data(), static_cast<int>(block.size_bytes()));
+      });
+      CGC_ASSERT(given == a.count, "an ArrayField's source gave fewer doubles than it said");
     }
     if (out.HadError() || static_cast<std::size_t>(out.ByteCount()) != total)
       throw RunError("cannot encode " + body_name(e) + " with its arrays");

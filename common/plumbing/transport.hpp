@@ -8,6 +8,7 @@
 // same classes run over inproc:// endpoints in unit tests.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <span>
@@ -36,13 +37,24 @@ using Millis = std::chrono::milliseconds;
 /// envelope leaves the field empty; the bytes on the wire parse to the same message. The
 /// memory must stay valid until send() returns.
 struct ArrayField {
+  /// Takes the next block of the array's doubles.
+  using Sink = std::function<void(std::span<const double>)>;
+  /// Hands the whole array, in order, to `sink` in blocks of its choosing.
+  using Source = std::function<void(const Sink& sink)>;
   ArrayField(int field_number, std::span<const double> values)
       : field(field_number), data(values.data()), count(values.size()) {}
   ArrayField(int field_number, std::span<const Vec3> values)
       : field(field_number), data(values.data()), count(3 * values.size()) {}
+  /// `count` doubles written by `source` as the frame is encoded, for an array its owner
+  /// holds in another order (the DEM's particles by id): no copy of the whole array.
+  /// The source must give exactly `count` doubles, and what it reads must stay valid until
+  /// send() returns.
+  ArrayField(int field_number, std::size_t doubles, Source give)
+      : field(field_number), data(nullptr), count(doubles), source(std::move(give)) {}
   int field;         ///< field number in the body message (e.g. State::kPositionFieldNumber)
-  const void* data;  ///< `count` doubles
+  const void* data;  ///< `count` doubles (null: `source` gives them)
   std::size_t count;
+  Source source;
 };
 
 /// The protocol version this build speaks.

@@ -190,7 +190,16 @@ struct SolverState {
   std::vector<Vec3> x_build;        // position at the last rebuild [m]
   std::vector<Vec3> vp, wp;         // predicted full-step velocities for the dashpots
   std::vector<double> r, m, inv_m, inv_i, beta;  // [m], [kg], [1/kg], [1/(kg m^2)], [kg/s]
-  std::vector<WallSprings> xi_wall;  // [m]
+  // The wall springs [m] of the particles near a wall, those that can touch one before the
+  // next rebuild (place_wall_springs): wall_at[slot] is the entry of wall_xi, or kFar. The
+  // others are not tested against the walls at all.
+  static constexpr std::uint32_t kFar = ~std::uint32_t{0};
+  std::vector<std::uint32_t> wall_at;
+  std::vector<WallSprings> wall_xi;
+  // At a rebuild, once the particles are in their new order (order[new] = old slot): an
+  // entry of wall_xi for each particle within r + skin of a present wall, its spring
+  // carried. A particle moves less than skin / 2 between rebuilds, so no other touches one.
+  void place_wall_springs(const std::vector<std::uint32_t>& order);
 
   // Sleeping particles (Params::sleep), per slot; see the Sleep section below.
   Sleep sleep;
@@ -542,7 +551,7 @@ void EngineFor<Law, T>::rebuild() {
   permute(m, order, nt);
   permute(inv_m, order, nt);
   permute(inv_i, order, nt);
-  permute(xi_wall, order, nt);
+  place_wall_springs(order);
   if (drag) {
     permute(u, order, nt);
     permute(beta, order, nt);
@@ -1041,8 +1050,9 @@ template <typename Law, Tangential T>
 [[gnu::always_inline]] inline void EngineFor<Law, T>::finish(std::size_t i, Vec3 f, Vec3 t, double dt_hist, bool kick, bool watch) {
   const double h = 0.5 * dt;
   const Vec3 f_pairs = f;
-  add_wall_forces<T>(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], xi_wall[i].axis, dt_hist,
-                  f, t);
+  if (wall_at[i] != kFar)
+    add_wall_forces<T>(law, walls, x[i], vp[i], wp[i], v[i], w[i], r[i], m[i], wall_xi[wall_at[i]].axis, dt_hist,
+                       f, t);
   fc[i] = f;
   tc[i] = t;
   if (!kick) return;
@@ -1109,10 +1119,11 @@ double EngineFor<Law, T>::elastic_energy(int threads) const {
   });
   e += ordered_sum(n, threads, [&](std::size_t i) {
     double ei = 0.0;
+    if (wall_at[i] == kFar) return ei;
     for (int a = 0; a < 3; ++a) {
       double delta = 0.0, sign = 0.0;
       if (walls.touch(a, x[i], r[i], delta, sign))
-        ei += law.elastic_energy(law.pair(m[i], r[i]), delta, xi_wall[i].axis[a]);
+        ei += law.elastic_energy(law.pair(m[i], r[i]), delta, wall_xi[wall_at[i]].axis[a]);
     }
     return ei;
   });
@@ -1133,7 +1144,8 @@ void SolverState::image(IO& io, S& s) {
   io.sized(n_all, "particle slots", s.slot);
   io.sized(n, "particle vectors", s.x, s.v, s.w, s.fc, s.tc, s.f_ext, s.x_build, s.vp, s.wp);
   io.sized(n, "particle scalars", s.r, s.m, s.inv_m, s.inv_i);
-  io.sized(n, "wall springs", s.xi_wall);
+  io.sized(n, "wall spring entries", s.wall_at);
+  io.item(s.wall_xi);
   io.item(s.u, s.beta);  // the drag's (empty without it)
   io.item(s.since_check);
   io.sized(ns, "sleep flags", s.asleep, s.live, s.wake, s.quiet);
@@ -1167,6 +1179,8 @@ void SolverState::load(ByteReader& in) {
     if (left.id >= n_all || slot[left.id] != kGone) throw RunError(in.what() + ": a removed particle still in the box");
   below(pairs.first, n);
   below(pairs.second, n);
+  for (std::uint32_t k : wall_at)
+    if (k != kFar && k >= wall_xi.size()) throw RunError(in.what() + ": an index past its array");
   below(pairs.rev_pair, pairs.size());
   below(live_list, n);
   below(marked, n);
@@ -1181,6 +1195,20 @@ void SolverState::load(ByteReader& in) {
       (sleep.enabled && pf.size() != pairs.size()))
     throw RunError(in.what() + ": a pair list of another layout");
   if (n_asleep > 0) held_sums();  // derived, so not in the image
+}
+
+void SolverState::place_wall_springs(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = order.size();
+  std::vector<std::uint32_t> at(n, kFar);
+  std::vector<WallSprings> springs;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!walls.near(x[k], r[k] + skin)) continue;
+    at[k] = static_cast<std::uint32_t>(springs.size());
+    const std::uint32_t old = wall_at.empty() ? kFar : wall_at[order[k]];
+    springs.push_back(old != kFar ? wall_xi[old] : WallSprings{});
+  }
+  wall_at.swap(at);
+  wall_xi.swap(springs);
 }
 
 void SolverState::held_sums() {
@@ -1445,7 +1473,6 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
   s.x.resize(n); s.v.resize(n); s.w.resize(n);
   s.fc.assign(n, Vec3{}); s.tc.assign(n, Vec3{}); s.f_ext.assign(n, Vec3{});
   s.r.resize(n); s.m.resize(n); s.inv_m.resize(n); s.inv_i.resize(n);
-  s.xi_wall.assign(n, WallSprings{});
   for (std::size_t i = 0; i < n; ++i) {
     const Particle& p = particles[i];
     s.id[i] = static_cast<std::uint32_t>(i);
@@ -1484,7 +1511,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
 }
 
 namespace {
-constexpr const char* kImageTag = "cgcosim dem_core solver, layout 3";
+constexpr const char* kImageTag = "cgcosim dem_core solver, layout 4";
 }
 
 std::string Solver::save() const {
@@ -1561,10 +1588,36 @@ void Solver::advance(Tick steps) {
 namespace {
 // A per-slot array by id; a removed particle gets `as_left` of its Removal.
 template <typename T, typename F>
+void stream_by_id(const SolverState& s, const std::vector<T>& a, F as_left,
+                  const std::function<void(std::span<const T>)>& sink) {
+  // The particles that left, by id: they are met in that order.
+  std::vector<std::pair<std::uint32_t, std::size_t>> left;  // id, entry of s.gone
+  left.reserve(s.gone.size());
+  for (std::size_t g = 0; g < s.gone.size(); ++g) left.emplace_back(s.gone[g].id, g);
+  std::sort(left.begin(), left.end());
+  auto next_left = left.begin();
+  constexpr std::size_t kBlock = 4096;
+  std::vector<T> block(std::min(kBlock, s.slot.size()));
+  for (std::size_t first = 0; first < s.slot.size(); first += kBlock) {
+    const std::size_t count = std::min(kBlock, s.slot.size() - first);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t at = s.slot[first + k];
+      if (at != SolverState::kGone) {
+        block[k] = a[at];
+      } else {
+        CGC_ASSERT(next_left != left.end() && next_left->first == first + k, "a removed particle is not in the list of those that left");
+        block[k] = as_left(s.gone[(next_left++)->second]);
+      }
+    }
+    sink(std::span<const T>(block.data(), count));
+  }
+}
+
+template <typename T, typename F>
 std::vector<T> by_id(const SolverState& s, const std::vector<T>& a, F as_left) {
-  std::vector<T> out(s.slot.size());
-  for (std::size_t k = 0; k < a.size(); ++k) out[s.id[k]] = a[k];
-  for (const Removal& g : s.gone) out[g.id] = as_left(g);
+  std::vector<T> out;
+  out.reserve(s.slot.size());
+  stream_by_id<T>(s, a, as_left, [&](std::span<const T> b) { out.insert(out.end(), b.begin(), b.end()); });
   return out;
 }
 }  // namespace
@@ -1580,6 +1633,15 @@ std::vector<Vec3> Solver::velocities() const {
 }
 std::vector<Vec3> Solver::angular_velocities() const {
   return by_id(*impl_->engine, impl_->engine->w, [](const Removal& g) { return g.angular_velocity; });
+}
+void Solver::stream(ById what, const std::function<void(std::span<const Vec3>)>& sink) const {
+  const SolverState& s = *impl_->engine;
+  switch (what) {
+    case ById::kPosition: return stream_by_id<Vec3>(s, s.x, [](const Removal& g) { return g.position; }, sink);
+    case ById::kVelocity: return stream_by_id<Vec3>(s, s.v, [](const Removal& g) { return g.velocity; }, sink);
+    case ById::kAngularVelocity:
+      return stream_by_id<Vec3>(s, s.w, [](const Removal& g) { return g.angular_velocity; }, sink);
+  }
 }
 std::vector<double> Solver::radii() const {
   return by_id(*impl_->engine, impl_->engine->r, [](const Removal& g) { return g.radius; });

@@ -12,7 +12,9 @@
 // Results are bit-identical whatever the OpenMP thread count.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -245,6 +247,11 @@ class Solver {
   std::vector<Vec3> angular_velocities() const;
   /// Radii by id [m].
   std::vector<double> radii() const;
+  /// One of the by-id arrays above handed to `sink` in blocks of consecutive ids, in id
+  /// order, without a copy of the whole array (the DEM service writes them straight into
+  /// its messages). The blocks are valid only during the call to `sink`.
+  enum class ById { kPosition, kVelocity, kAngularVelocity };
+  void stream(ById what, const std::function<void(std::span<const Vec3>)>& sink) const;
   /// Masses by id [kg] (density x 4/3 pi r^3).
   std::vector<double> masses() const;
   /// Particle-particle contacts of each particle, by id (walls excluded).

@@ -43,6 +43,13 @@ struct WallSet {
     }
     return false;
   }
+
+  /// Whether the point `x` lies closer than `reach` [m] to a present wall.
+  bool near(const Vec3& x, double reach) const {
+    for (int a = 0; a < 3; ++a)
+      if ((has_lo[a] && x[a] - lo[a] < reach) || (has_hi[a] && hi[a] - x[a] < reach)) return true;
+    return false;
+  }
 };
 
 /// Unit vector along `axis` times `sign`.

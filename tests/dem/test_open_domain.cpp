@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <span>
 
 #include "core/lattice.hpp"
 #include "dem/bed.hpp"
@@ -148,6 +149,64 @@ TEST(OpenDomain, TheParticlesLeftCarryOnAndTheMassOutAddsUp) {
   // start, past the present ones).
   if (d.max_overlap_ratio > 0.0) {
     EXPECT_FALSE(gone.at(d.max_overlap_particle)) << d.max_overlap_particle;
+  }
+}
+
+// Solver::stream hands the by-id arrays out in blocks (what the DEM service writes into
+// its State without a copy): over several blocks, with the slots sorted by cell and
+// compacted past the particles removed, each id's entry is that particle's. Whole columns
+// of grains 7 mm apart (6 mm grains: no contacts) are thrown up at the speed of their
+// column, so every grain flies ballistically; the fast columns leave through the open top.
+TEST(OpenDomain, TheArraysStreamedByIdAreEachParticlesOwn) {
+  Params p = open_top();
+  p.walls.hi = {0.2, 0.15, 0.2};
+  p.dt = 1e-5;
+  LatticeSpec lattice;
+  lattice.lo = {0.0, 0.01, 0.0};
+  lattice.hi = {0.2, 0.1, 0.2};
+  lattice.spacing = 7e-3;
+  lattice.fill = LatticeFill::kBottomUp;
+  std::vector<Particle> grains;
+  for (const Vec3& x : lattice_positions(lattice)) {
+    const double up = 1.0 + std::fmod(37.0 * x.x + 53.0 * x.z, 0.02) * 100.0;  // 1 to 3 m/s by column
+    grains.push_back(particle(x, {0.0, up, 0.0}));
+  }
+  ASSERT_GT(grains.size(), 2u * 4096u) << "the test needs several blocks";
+  Solver s(p, grains);
+  const Tick steps = 5000;
+  s.advance(steps);
+  ASSERT_GT(s.removed().size(), 1000u);
+  ASSERT_GT(s.present(), 1000u);
+  std::vector<const Removal*> left(grains.size(), nullptr);
+  for (const Removal& g : s.removed()) left[g.id] = &g;
+
+  const double t = static_cast<double>(steps) * p.dt;
+  for (Solver::ById what : {Solver::ById::kPosition, Solver::ById::kVelocity, Solver::ById::kAngularVelocity}) {
+    std::size_t id = 0, blocks = 0;
+    s.stream(what, [&](std::span<const Vec3> block) {
+      ++blocks;
+      for (const Vec3& got : block) {
+        const Particle& g0 = grains.at(id);
+        if (const Removal* g = left[id]) {  // held as it left
+          const Vec3 want = what == Solver::ById::kPosition   ? g->position
+                            : what == Solver::ById::kVelocity ? g->velocity
+                                                              : g->angular_velocity;
+          EXPECT_TRUE(got == want) << "removed particle " << id;
+        } else if (what == Solver::ById::kPosition) {  // exact for constant acceleration, to rounding
+          // (half an ulp of 0.2 m a step, 1.4e-17, and the velocity's error times t)
+          EXPECT_NEAR(got.y, g0.position.y + g0.velocity.y * t - 0.5 * kG * t * t, 1e-12) << id;
+          EXPECT_EQ(got.x, g0.position.x) << id;
+        } else if (what == Solver::ById::kVelocity) {
+          // Two kicks a step, each rounded by at most half an ulp of 4 m/s (4.4e-16).
+          EXPECT_NEAR(got.y, g0.velocity.y - kG * t, 2.0 * static_cast<double>(steps) * 4.4e-16) << id;
+        } else {
+          EXPECT_TRUE(got == Vec3{}) << id;
+        }
+        ++id;
+      }
+    });
+    EXPECT_EQ(id, grains.size());
+    EXPECT_GT(blocks, 2u);
   }
 }
 

@@ -156,8 +156,9 @@ TEST(Transport, ClosedPeerIsReportedLostOverIpc) {
   std::remove(path.c_str());
 }
 
-// Arrays written from the sender's memory (ArrayField) arrive as the same message as
-// arrays packed into the envelope: the scalar fields of the body and of the envelope, and
+// Arrays written from the sender's memory (ArrayField), or handed over in blocks by a
+// source as the frame is written, arrive as the same message as arrays packed into the
+// envelope: the scalar fields of the body and of the envelope, and
 // every value bit for bit, both directions, with an empty array among them.
 TEST(Transport, ArraysSentFromTheirOwnMemoryArriveAsIfPacked) {
   CouplerSocket coupler(unique_endpoint("inproc://"));
@@ -184,8 +185,14 @@ TEST(Transport, ArraysSentFromTheirOwnMemoryArriveAsIfPacked) {
   bs->set_kinetic_energy(1.5);
   bs->set_steps_done(123456789);
   bs->mutable_timing()->set_compute_seconds(0.25);
+  // The velocities from a source, in blocks of 4 and 5 doubles (not whole vectors).
   const ArrayField arrays[] = {{wire::State::kPositionFieldNumber, x},
-                               {wire::State::kVelocityFieldNumber, x},
+                               {wire::State::kVelocityFieldNumber, 9,
+                                [&](const ArrayField::Sink& sink) {
+                                  const std::span<const double> all(&x[0].x, 9);
+                                  sink(all.first(4));
+                                  sink(all.subspan(4));
+                                }},
                                {wire::State::kRadiusFieldNumber, r}};
   dem.send(bare, arrays);
   const Incoming b = coupler.receive(Millis(2000));
