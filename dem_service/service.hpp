@@ -33,8 +33,9 @@ class DemService final : public plumbing::ServiceHandler {
   /// By particle id: the particles as the coupler knows them (the last State and those
   /// before), kept only where partial answers are told against them (keeps_particles).
   std::vector<Vec3> position_, velocity_;
-  /// Partial answers need the particles as last sent: with sleeping only (a bed with
-  /// nobody asleep sends everything, streamed from the solver without a copy).
+  /// Whether partial answers can happen: with sleeping on only, and they are told against
+  /// the particles as last sent. Without sleeping, every State after a step is whole, and
+  /// streamed from the solver without a copy.
   bool keeps_particles() const;
   /// Adds the solver's by-id array `what` to `answer` as field `field`, written into the
   /// frame from the solver's memory as it is sent.

@@ -1586,7 +1586,8 @@ void Solver::advance(Tick steps) {
 }
 
 namespace {
-// A per-slot array by id; a removed particle gets `as_left` of its Removal.
+// A per-slot array by id, handed to `sink` in blocks of consecutive ids; a removed
+// particle gets `as_left` of its Removal.
 template <typename T, typename F>
 void stream_by_id(const SolverState& s, const std::vector<T>& a, F as_left,
                   const std::function<void(std::span<const T>)>& sink) {
@@ -1613,6 +1614,7 @@ void stream_by_id(const SolverState& s, const std::vector<T>& a, F as_left,
   }
 }
 
+// The same as one vector.
 template <typename T, typename F>
 std::vector<T> by_id(const SolverState& s, const std::vector<T>& a, F as_left) {
   std::vector<T> out;
