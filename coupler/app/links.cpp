@@ -140,6 +140,7 @@ struct Links::Impl {
 
   void send(Peer& p, Envelope& e, std::span<const plumbing::ArrayField> arrays = {}) {
     if (!socket.send(p.name, e, arrays)) {  // gone before its socket's events said so
+      last_word(p);
       if (!p.connected) throw ServiceFailure(describe(p) + " is not connected");
       throw ServiceFailure(describe(p) + " " + fate(p) + " at " + when(tick));
     }
@@ -200,6 +201,20 @@ struct Links::Impl {
   }
 
   /// An Error from a service: bad input when it names a scene key (exit 2), else a failure.
+  /// Throws the Error that `p` sent before it went, if one is still queued: a service that
+  /// refuses a message part-way through a multi-part one (a Restore's first part of a
+  /// checkpoint it cannot read) says why and exits before the rest is sent, and the
+  /// failed send would otherwise report only that it died. The run stops either way, so
+  /// the other messages read here are dropped.
+  void last_word(const Peer& p) {
+    for (int k = 0; k < 8; ++k) {
+      const Incoming in = socket.receive(plumbing::Millis(k == 0 ? 50 : 0));
+      if (in.kind == Incoming::Kind::kTimeout) return;
+      if (in.kind == Incoming::Kind::kMessage && in.peer == p.name && in.envelope.has_error())
+        failed(p, in.envelope.error());
+    }
+  }
+
   [[noreturn]] void failed(const Peer& p, const wire::Error& e) {
     if (!e.field().empty()) throw InputError(e.field(), e.message() + " (refused by " + describe(p) + ")");
     throw ServiceFailure(describe(p) + " failed: " + e.message());

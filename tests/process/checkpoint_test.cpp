@@ -236,6 +236,29 @@ TEST(Resume, ACheckpointOfAnotherSceneIsRefusedNamingTheKey) {
   EXPECT_NEAR(time.back(), 0.04, 1e-12);
 }
 
+// A service that cannot read its image says why, and the coupler reports it: the gas of
+// 110,592 cells (4.5 MB, two parts) with its format changed in checkpoint.h5; the fluid
+// service refuses the first part and exits. (Where the refusal comes while the coupler
+// is still sending later parts, its send fails and it reads the Error then: Links'
+// last_word. That race is not made here; it was seen on the 2 mm bed's 30 MB image.)
+TEST(Resume, AServiceRefusingItsImageSaysWhy) {
+  const std::string dir = fresh_dir("other_format");
+  const std::string tiny = std::string(CGC_SOURCE_DIR) + "/tests/process/tiny_bed.yaml" +
+                           " --set run.duration=0.004 --set run.checkpoint_interval=0.002"
+                           " --set output.frame_interval=0.004 --set fluid.cells=[32,108,32]"
+                           " --set coupling.interval=5e-4";
+  ASSERT_EQ(run_command(run_script() + " " + tiny + " --out " + dir, 120).status, 0);
+  const std::string path = dir + "/checkpoint.h5";
+  plumbing::CheckpointFile file = plumbing::read_checkpoint_file(path);
+  ASSERT_EQ(file.text.count("fluid_format"), 1u);
+  file.text["fluid_format"] = "fluid_service 0";
+  plumbing::write_checkpoint_file(path, file);
+  const Finished f = run_command(run_script() + " " + tiny + " --resume " + dir + " --set run.duration=0.006", 60);
+  EXPECT_EQ(f.status, 1) << f.output;
+  EXPECT_NE(f.output.find("fluid_service 0"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("failed: a checkpoint of layout"), std::string::npos) << f.output;
+}
+
 TEST(RunDirectory, ASecondRunIntoARunningRunsDirectoryIsRefused) {
   const std::string dir = fresh_dir("two_runs");
   BackgroundRun first(scene_path("falling_particle.yaml") + " --out " + dir + " --set run.duration=1000", dir + "/run.out");
