@@ -45,9 +45,9 @@ struct ArrayField {
       : field(field_number), data(values.data()), count(values.size()) {}
   ArrayField(int field_number, std::span<const Vec3> values)
       : field(field_number), data(values.data()), count(3 * values.size()) {}
-  /// `count` doubles written by `source` as the frame is encoded, for an array its owner
-  /// holds in another order (the DEM's particles by id): no copy of the whole array.
-  /// The source must give exactly `count` doubles, and what it reads must stay valid until
+  /// `doubles` doubles handed over by `give` while the frame is encoded, for an array its
+  /// owner holds in another order (the DEM's particles by id): no copy of the whole array.
+  /// `give` must hand over exactly that many, and what it reads must stay valid until
   /// send() returns.
   ArrayField(int field_number, std::size_t doubles, Source give)
       : field(field_number), data(nullptr), count(doubles), source(std::move(give)) {}
