@@ -174,9 +174,11 @@ constexpr double kMaxCouplingSteps = 1e12;
 
 /// The estimated resident memory of a run's three processes [bytes], checked at --check
 /// against what the machine has (all three run on it under scripts/run). Per particle
-/// and per cell, from measured runs with room to spare: dem_service peaked at 939 bytes a
+/// and per cell, from measured runs with room to spare: dem_service peaked at 748 bytes a
 /// grain (VmHWM, 1,037,400 grains of the tiled 6 mm bed agitated so that the neighbour list
-/// is rebuilt, 2026-12-17; docs/SCALING.md), so 1.2 kB; the coupler holds the particle
+/// is rebuilt, bench/dem/service_memory/run 10, 2026-12-17; 939 before the State was
+/// streamed; docs/SCALING.md), so 1.2 kB, which also holds what sleeping adds (the pair
+/// forces and the service's copy of the particles); the coupler holds the particle
 /// state, forces, mapping weights and its messages (459 bytes a grain in that DEM-only
 /// run; 1 kB leaves room for the gas's mapping); the fluid its fields and the multigrid's
 /// levels.

@@ -1709,6 +1709,7 @@ Diagnostics Solver::diagnostics(bool with_elastic_energy) const {
   };
   auto wall_ratio = [&](std::size_t i) {
     double worst = 0.0;
+    if (s.wall_at[i] == SolverState::kFar) return worst;  // out of every wall's reach
     for (int a = 0; a < 3; ++a) {
       double delta = 0.0, sign = 0.0;
       if (s.walls.touch(a, s.x[i], s.r[i], delta, sign)) worst = std::max(worst, delta / (2.0 * s.r[i]));
