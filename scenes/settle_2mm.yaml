@@ -16,6 +16,9 @@ dem:
   stiffness: 1.0e4       # PAPER.md Table 1, the same for every bed
   restitution: 0.5
   friction: 0.1
+  # Twice the default step: the settle's answer is a packing, which the default's 0.05 and
+  # 0.1 give alike (docs/PERFORMANCE.md, "The 2 mm settle in 17 minutes"), in half the steps.
+  time_step_fraction: 0.1
 
 particles:
   fill:

@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/motion.hpp"
 #include "coupling/measure.hpp"
 #include "coupling/statistics.hpp"
 #include "plumbing/h5.hpp"
@@ -147,7 +148,8 @@ double awake_fraction(const DemState& p) {
 }  // namespace
 
 double Recorder::rms_speed(const CouplerState& s) {
-  return coupling::rms_speed(s.particles.kinetic_energy, s.present_mass());
+  // The simulated volume is 0 once a particle has left the box: its mass counts no more.
+  return cgc::rms_speed(s.particles.velocity, [&](std::size_t i) { return s.density[i] * s.volume[i]; });
 }
 
 void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {

@@ -67,7 +67,8 @@ class Recorder {
 
   const std::string& out_dir() const { return out_dir_; }
 
-  /// The rms particle speed of `state` [m/s].
+  /// The rms particle speed of `state` [m/s], mass-weighted, of the particles in the box
+  /// (translation only: core/motion.hpp says why).
   static double rms_speed(const CouplerState& state);
 
  private:

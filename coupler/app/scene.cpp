@@ -385,7 +385,7 @@ Scene read(SceneReader& r) {
        "SIGTERM and at the end); 0: only on SIGINT and SIGTERM"});
 
   s.run.settle_speed = r.number({"run.settle_speed", 0.0, 0.0, 1e3, false, "m/s",
-                                 "stop once the rms particle speed sqrt(2 KE / M) is below this; 0: run the whole duration"});
+                                 "stop once the rms particle speed (mass-weighted, translation only) is below this; 0: run the whole duration"});
   s.run.settle_min_time = r.number({"run.settle_min_time", 0.0, 0.0, 1e6, false, "s",
                                     "do not stop for settling before this time"});
 

@@ -116,8 +116,6 @@ struct CouplerState {
   std::vector<double> density;        ///< by particle [kg/m^3]
   std::vector<double> volume;         ///< simulated volume by particle [m^3]; 0 once removed
   double total_mass = 0.0;            ///< at the start [kg]
-  /// The mass in the box now: total_mass less what left through an open face [kg].
-  double present_mass() const { return std::max(0.0, total_mass - particles.removed_mass); }
   /// After a DEM answer: the particles it removed take no more volume.
   void take_removals() {
     for (std::uint32_t i : particles.newly_removed) volume[i] = 0.0;

@@ -38,10 +38,6 @@ double slab_porosity(const Grid& grid, std::span<const Vec3> position,
   return 1.0 - solid / (area * (y_high - y_low));
 }
 
-double rms_speed(double kinetic_energy, double mass) {
-  return mass > 0.0 ? std::sqrt(2.0 * kinetic_energy / mass) : 0.0;
-}
-
 std::vector<double> second_half(std::span<const double> time, std::span<const double> values,
                                 double end) {
   const double half = 0.5 * end;

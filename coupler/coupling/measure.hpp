@@ -32,10 +32,6 @@ double domain_pressure_drop(const Grid& grid, std::span<const double> pressure);
 double slab_porosity(const Grid& grid, std::span<const Vec3> position,
                      std::span<const double> volume, double y_low, double y_high);
 
-/// The rms particle speed sqrt(2 KE / M) [m/s] of kinetic energy `kinetic_energy` [J]
-/// and total mass `mass` [kg]; 0 for no mass.
-double rms_speed(double kinetic_energy, double mass);
-
 /// The entries of `values` whose time `time[k]` is at least half of `end` [s] (the
 /// second half of a run that ended at `end`).
 std::vector<double> second_half(std::span<const double> time, std::span<const double> values,

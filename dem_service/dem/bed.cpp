@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/motion.hpp"
 #include "core/sphere.hpp"
 
 namespace cgc::dem {
@@ -36,12 +37,12 @@ double surface_height(const std::vector<Vec3>& x, const std::vector<double>& r,
 
 SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
   SettleResult result;
-  double mass = 0.0;
-  for (double m : solver.masses()) mass += m;
+  const std::vector<double> mass = solver.masses();
   while (result.steps < criteria.max_steps) {
     solver.advance(criteria.check_interval);
     result.steps += criteria.check_interval;
-    result.rms_speed = std::sqrt(2.0 * solver.diagnostics().kinetic_energy / mass);
+    const std::vector<Vec3> v = solver.velocities();
+    result.rms_speed = rms_speed(v, [&](std::size_t i) { return mass[i]; });
     if (result.rms_speed < criteria.rms_speed) {
       result.settled = true;
       break;

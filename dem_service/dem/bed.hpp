@@ -24,8 +24,8 @@ namespace cgc::dem {
 
 /// When a falling bed counts as settled.
 struct SettleCriteria {
-  /// Settled when sqrt(2 KE / M) (KE translational + rotational, M total mass) drops
-  /// below this [m/s].
+  /// Settled when the mass-weighted rms speed (translation only: core/motion.hpp says why)
+  /// drops below this [m/s].
   double rms_speed = 1.0e-3;
   Tick check_interval = 200;  ///< steps between checks
   Tick max_steps = 10'000'000;  ///< give up after this many steps

@@ -7,6 +7,7 @@
 #include "core/bytes.hpp"
 #include "core/error.hpp"
 #include "core/lattice.hpp"
+#include "core/motion.hpp"
 #include "core/registry.hpp"
 #include "core/sphere.hpp"
 #include "core/ticks.hpp"
@@ -99,6 +100,16 @@ void sample_image(IO& io, S& s) {
   io.item(s.tick, s.x, s.name);
   io.sized(3, "vectors", s.v);
   io.item(s.flags);
+}
+
+TEST(Motion, RmsSpeedIsMassWeightedAndLeavesMasslessParticlesOut) {
+  // 1 kg at 3 m/s and 3 kg at 1 m/s: sqrt((9 + 3) / 4) = sqrt(3); a third particle of no
+  // mass (one that left the box) moves nothing, however fast it was.
+  const std::vector<Vec3> v = {{3, 0, 0}, {0, 0.6, -0.8}, {100, 100, 100}};
+  const std::vector<double> m = {1.0, 3.0, 0.0};
+  EXPECT_DOUBLE_EQ(rms_speed(v, [&](std::size_t i) { return m[i]; }), std::sqrt(3.0));
+  EXPECT_EQ(rms_speed(v, [](std::size_t) { return 0.0; }), 0.0);
+  EXPECT_EQ(rms_speed(std::vector<Vec3>{}, [](std::size_t) { return 1.0; }), 0.0);
 }
 
 TEST(Bytes, AnImageReadsBackBitForBit) {

@@ -41,7 +41,11 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
       for (int j = 0; j < 4; ++j)
         for (int i = 0; i < 2; ++i)
           s.gas.pressure[grid.index(i, j, k)] = -100.0 * (step + 1) * (j + 0.5) * 0.02;
-    s.particles.kinetic_energy = 0.01 * step;  // rms speed sqrt(0.01 step)
+    // Every particle at speed sqrt(0.01 step), so that the rms speed is that whatever
+    // the masses; a kinetic energy with spin in it that the rms speed leaves out.
+    const double u = std::sqrt(0.01 * step);
+    s.particles.velocity = {{u, 0, 0}, {0, -u, 0}, {0, 0.6 * u, 0.8 * u}};
+    s.particles.kinetic_energy = 1.0 + step;
     s.particles.position[2].y = 0.05 + 0.001 * step;
     const std::vector<Vec3> force(3, Vec3{0, 0.5 * step, 0});
     rec.record(s, force);

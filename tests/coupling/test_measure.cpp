@@ -58,12 +58,6 @@ TEST(Measure, SlabPorosityCountsCentresInsideTheSlab) {
   EXPECT_DOUBLE_EQ(slab_porosity(kGrid, x, v, 0.5, 0.6), 1.0);
 }
 
-TEST(Measure, RmsSpeedOfAMovingMass) {
-  // 2 kg at 3 m/s: KE = 9 J.
-  EXPECT_DOUBLE_EQ(rms_speed(9.0, 2.0), 3.0);
-  EXPECT_EQ(rms_speed(1.0, 0.0), 0.0);
-}
-
 TEST(Measure, SecondHalfStatistics) {
   const std::vector<double> t{0.0, 0.5, 1.0, 1.5, 2.0}, x{100, 100, 1, 2, 6};
   const std::vector<double> kept = second_half(t, x, 2.0);  // t >= 1

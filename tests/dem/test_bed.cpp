@@ -17,6 +17,36 @@ namespace {
 
 using test::particle;
 
+TEST(Bed, AGrainSpinningAloneOnTheFloorDoesNotKeepTheBedFromSettling) {
+  // The linear law has no twisting resistance: a grain on the floor spinning about the
+  // floor's normal has no slip at its contact point, which lies on the spin axis, so it
+  // keeps its spin for ever. The spin moves nothing; the settle must end. With its spin
+  // energy counted (rim speed 0.15 m/s, i.e. 0.067 m/s rms over the two grains) it never
+  // would: the 6 mm settle of seed 3 ran its whole 3 s so, with one grain spinning on the
+  // floor at 67 rad/s and every other one still.
+  Params p;
+  p.walls.lo = {0, 0, 0};
+  p.walls.hi = {0.1, 0.3, 0.1};
+  const double r = test::kRadius, spin = 50.0;
+  const std::vector<Particle> ps = {particle({0.05, r, 0.05}, {}, r, {0, spin, 0}),
+                                    particle({0.02, r, 0.02}, {}, r)};
+  p.dt = default_time_step(p, ps);
+  Solver s(p, ps);
+  SettleCriteria settled;
+  settled.rms_speed = 1e-3;
+  settled.check_interval = 200;
+  settled.max_steps = static_cast<Tick>(0.5 / p.dt);
+  const SettleResult res = settle(s, settled);
+  ASSERT_TRUE(res.settled) << "rms speed " << res.rms_speed << " m/s after " << res.steps << " steps";
+  // Both start at rest on the floor, so they settle at the first check that sees the
+  // bounce of their first contact (its overlap is m g / k_n = 1.1e-8 m) damped.
+  EXPECT_LE(res.steps, 5 * settled.check_interval);
+  // And the spin is still there: the case this test is about is real.
+  const std::vector<Vec3> w = s.angular_velocities();
+  EXPECT_NEAR(w[0].y, spin, 1e-9 * spin);
+  EXPECT_NEAR(std::hypot(w[0].x, w[0].z), 0.0, 1e-9 * spin);
+}
+
 TEST(Bed, SettledSixMillimetreBedMatchesThePaper) {
   // Lattice: 16 x 16 per layer at 6.25 mm (0.25 mm gaps), filled from the top down,
   // with a 0.1 mm jitter (seeded) so the bed does not crystallise.
@@ -36,7 +66,7 @@ TEST(Bed, SettledSixMillimetreBedMatchesThePaper) {
   Solver s(p, ps);
 
   // Settled: rms speed below 1 mm/s, i.e. kinetic energy below 5.9e-7 J (of a
-  // potential energy drop of ~1.2 J); measured: reached after 0.46 s of simulated time.
+  // potential energy drop of ~1.2 J); measured: reached after 0.41 s of simulated time.
   SettleCriteria settled;
   settled.rms_speed = 1e-3;
   settled.check_interval = 500;
