@@ -37,10 +37,11 @@ double surface_height(const std::vector<Vec3>& x, const std::vector<double>& r,
 
 SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
   SettleResult result;
-  const std::vector<double> mass = solver.masses();
+  std::vector<double> mass = solver.masses();
   while (result.steps < criteria.max_steps) {
     solver.advance(criteria.check_interval);
     result.steps += criteria.check_interval;
+    for (const Removal& g : solver.removed()) mass[g.id] = 0.0;  // it keeps the velocity it left with
     const std::vector<Vec3> v = solver.velocities();
     result.rms_speed = rms_speed(v, [&](std::size_t i) { return mass[i]; });
     if (result.rms_speed < criteria.rms_speed) {

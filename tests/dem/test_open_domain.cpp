@@ -43,6 +43,25 @@ Tick crossing_step(double y0, double v0, double dt, double top) {
   }
 }
 
+TEST(OpenDomain, ASettleLeavesOutTheParticlesThatLeft) {
+  // A grain at rest on the floor, and one thrown up through the open top at 3 m/s: it
+  // leaves at about 2.5 m/s and keeps that velocity in the by-id arrays. The settle must
+  // count only the grain in the box (dem::settle), so it ends at the first check after
+  // the crossing; counted with the one that left, the rms speed would stay near 1.8 m/s.
+  const Params p = open_top();
+  const double r = test::kRadius;
+  Solver s(p, {particle({0.025, r, 0.025}), particle({0.025, 0.1, 0.025}, {0, 3.0, 0})});
+  SettleCriteria settled;
+  settled.rms_speed = 1e-3;
+  settled.check_interval = 100;
+  settled.max_steps = 50'000;
+  const SettleResult res = settle(s, settled);
+  ASSERT_EQ(s.removed().size(), 1u);
+  EXPECT_TRUE(res.settled) << "rms speed " << res.rms_speed << " m/s after " << res.steps << " steps";
+  const Tick n = crossing_step(0.1, 3.0, p.dt, p.walls.hi.y);
+  EXPECT_EQ(res.steps, (n + settled.check_interval - 1) / settled.check_interval * settled.check_interval);
+}
+
 TEST(OpenDomain, AParticleLeavesInTheStepItCrossesAtItsBallisticPosition) {
   const Params p = open_top();
   const double y0 = 0.1, v0 = 3.0;  // reaches 0.1 + 9 / 19.62 = 0.559 m: leaves at 0.2
