@@ -7,7 +7,7 @@
 # below lift-off (run.skip.sleep: their gradient unchanged to 5e-8, docs/PERFORMANCE.md).
 # Needs the settled beds: runs/settle_{6,4,3,2}mm/bed.h5 (scenes/settle_*.yaml; the 2 mm
 # one is ../shared/beds/settle_2mm.h5). The whole study takes days on 2 cores: the resolved
-# 2 mm bed costs about 36 s per coupling step while awake.
+# 2 mm bed costs about 12 s per coupling step while awake (docs/STUDY.md, "Table 3 to s = 6").
 name: paper
 set:
   run.duration: 2.0

@@ -2,7 +2,7 @@
 # over that of the 6 mm coarse grains standing for them (s = 1.5, 2, 3), with the paper's
 # constant stiffness and with kappa-scaled contacts, at one fixed-bed velocity each (about
 # half of lift-off), without skipping, for 0.02 s of gas (20 coupling steps: the resolved
-# 2 mm bed costs about 36 s a step here, so 2 s would take 20 h). The time of a short
+# 2 mm bed costs about 12 s a step here, so 2 s would take 7 h). The time of a short
 # window includes the start (reading the bed, the first mapping), which favours the
 # resolved beds slightly; docs/STUDY.md gives the per-step costs beside it.
 # Needs runs/settle_{6,4,3,2}mm/bed.h5.
