@@ -103,5 +103,21 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   EXPECT_NEAR(j["bed_height_growth"].get<double>(), 0.0, 0.0);
 }
 
+TEST(Recorder, TheRmsSpeedIsOfTheGrainsInTheBoxAndLeavesTheirSpinOut) {
+  // Three grains of the small scene (their masses from its diameters and densities):
+  // one at rest, one at 0.3 m/s, and one that left the box (volume 0) at 5 m/s, which
+  // keeps that velocity in the arrays; spin in the kinetic energy. Expected: the
+  // mass-weighted rms of the two in the box, sqrt(m_1 0.09 / (m_0 + m_1)).
+  const Scene scene = testing::small_scene({});
+  CouplerState s = testing::state_of(scene);
+  ASSERT_EQ(s.particles.velocity.size(), 3u);
+  s.particles.velocity = {{0, 0, 0}, {0, 0.3, 0}, {5, 0, 0}};
+  s.particles.kinetic_energy = 100.0;
+  s.volume[2] = 0.0;
+  const double m0 = s.density[0] * 3.14159265358979323846 / 6.0 * std::pow(2.0 * s.particles.radius[0], 3);
+  const double m1 = s.density[1] * 3.14159265358979323846 / 6.0 * std::pow(2.0 * s.particles.radius[1], 3);
+  EXPECT_NEAR(Recorder::rms_speed(s), std::sqrt(m1 * 0.09 / (m0 + m1)), 1e-12);
+}
+
 }  // namespace
 }  // namespace cgc::coupler
