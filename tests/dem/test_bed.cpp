@@ -39,7 +39,7 @@ TEST(Bed, AGrainSpinningAloneOnTheFloorDoesNotKeepTheBedFromSettling) {
   const SettleResult res = settle(s, settled);
   ASSERT_TRUE(res.settled) << "rms speed " << res.rms_speed << " m/s after " << res.steps << " steps";
   // Both start at rest on the floor, so they settle at the first check that sees the
-  // bounce of their first contact (its overlap is m g / k_n = 1.1e-8 m) damped.
+  // bounce of their first contact (its overlap is m g / k_n = 1.1e-7 m) damped.
   EXPECT_LE(res.steps, 5 * settled.check_interval);
   // And the spin is still there: the case this test is about is real.
   const std::vector<Vec3> w = s.angular_velocities();
@@ -65,7 +65,7 @@ TEST(Bed, SettledSixMillimetreBedMatchesThePaper) {
   p.dt = default_time_step(p, ps);
   Solver s(p, ps);
 
-  // Settled: rms speed below 1 mm/s, i.e. kinetic energy below 5.9e-7 J (of a
+  // Settled: rms speed below 1 mm/s, i.e. translational kinetic energy below 5.9e-7 J (of a
   // potential energy drop of ~1.2 J); measured: reached after 0.41 s of simulated time.
   SettleCriteria settled;
   settled.rms_speed = 1e-3;
