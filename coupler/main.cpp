@@ -145,7 +145,8 @@ int main(int argc, char** argv) {
                 << "dem_engine: " << scene.dem.engine << "\n"
                 << "particles: " << scene.particles.size() << "\n"
                 << "name: " << scene.name << "\n"
-                << "scene_hash: " << scene.hash << "\n";
+                << "scene_hash: " << scene.hash << "\n"
+                << "result_hash: " << scene.result_hash << "\n";
       const cgc::coupler::MemoryEstimate m = cgc::coupler::estimate_memory(
           static_cast<double>(scene.particles.size()), cgc::coupler::cell_total(scene.fluid.cells), scene.needs_fluid());
       std::cout << "memory_estimate_bytes: coupler " << m.coupler << " dem " << m.dem << " fluid " << m.fluid << "\n"

@@ -111,6 +111,7 @@ void Recorder::write_running() const {
   j["status"] = "running";
   j["scene"] = scene_.name;
   j["scene_hash"] = scene_.hash;
+  j["result_hash"] = scene_.result_hash;
   j["pid"] = static_cast<long long>(getpid());
   std::string text = j.dump(2) + "\n";
   text.resize(std::max(text.size(), kSummaryRoom), ' ');  // JSON allows trailing white space
@@ -314,6 +315,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   if (r.checkpoints > 0) j["checkpoint"] = {{"file", "checkpoint.h5"}, {"time", r.checkpoint_time}, {"written", r.checkpoints}};
   j["scene"] = scene_.name;
   j["scene_hash"] = scene_.hash;
+  j["result_hash"] = scene_.result_hash;
   j["wall_seconds"] = wall;
   j["sim_seconds"] = time_.seconds(s.tick);
   j["particles"] = p.position.size();

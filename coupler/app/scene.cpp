@@ -457,11 +457,37 @@ Scene read(SceneReader& r) {
 
 }  // namespace
 
-const std::vector<std::string>& resume_free_keys() {
-  static const std::vector<std::string> keys{"run.duration",        "run.checkpoint_interval", "run.step_timeout",
-                                             "run.connect_timeout", "dem.threads",             "fluid.threads"};
+const std::vector<std::string>& result_free_keys() {
+  static const std::vector<std::string> keys{"dem.threads", "fluid.threads", "run.checkpoint_interval",
+                                             "run.step_timeout", "run.connect_timeout"};
   return keys;
 }
+
+const std::vector<std::string>& resume_free_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = result_free_keys();
+    k.insert(k.begin(), "run.duration");
+    return k;
+  }();
+  return keys;
+}
+
+namespace {
+
+// The hex digest of the scene `doc` without `keys` (section.key).
+std::string hash_without(const YAML::Node& doc, const std::vector<std::string>& keys) {
+  YAML::Node fixed = YAML::Clone(doc);
+  for (const std::string& key : keys) {
+    const auto dot = key.find('.');
+    YAML::Node section = fixed[key.substr(0, dot)];
+    if (section.IsMap()) section.remove(key.substr(dot + 1));
+  }
+  YAML::Emitter out;
+  out << fixed;
+  return fnv1a_hex(out.c_str());
+}
+
+}  // namespace
 
 Scene read_scene(const YAML::Node& doc) {
   SceneReader r(doc);
@@ -471,15 +497,8 @@ Scene read_scene(const YAML::Node& doc) {
   out << doc;
   s.text = out.c_str();
   s.hash = fnv1a_hex(s.text);
-  YAML::Node fixed = YAML::Clone(doc);
-  for (const std::string& key : resume_free_keys()) {
-    const auto dot = key.find('.');
-    YAML::Node section = fixed[key.substr(0, dot)];
-    if (section.IsMap()) section.remove(key.substr(dot + 1));
-  }
-  YAML::Emitter fixed_out;
-  fixed_out << fixed;
-  s.resume_hash = fnv1a_hex(fixed_out.c_str());
+  s.result_hash = hash_without(doc, result_free_keys());
+  s.resume_hash = hash_without(doc, resume_free_keys());
   return s;
 }
 

@@ -40,6 +40,10 @@ using ModelOptions = std::map<std::string, std::string>;
 struct Scene {
   std::string text;            ///< the scene after overrides, as YAML
   std::string hash;            ///< hex digest of `text`
+  /// Hex digest of `text` without the keys that cannot change a run's results
+  /// (result_free_keys()): a finished run with the same result_hash is the run of this scene
+  /// (scripts/sweep and scripts/study keep it).
+  std::string result_hash;
   /// Hex digest of `text` without the keys a resumed run may change (resume_free_keys()):
   /// a checkpoint continues only a scene with the same resume_hash.
   std::string resume_hash;
@@ -208,6 +212,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& sets =
 
 /// Reads and validates a parsed document (`origin` names it in messages).
 Scene read_scene(const YAML::Node& doc);
+
+/// The scene keys that do not change a run's results: the thread counts (results are
+/// bit-identical for any), the timeouts and the checkpoint interval (a checkpoint, or a
+/// timeout that does not fire, changes no state).
+const std::vector<std::string>& result_free_keys();
 
 /// The scene keys a resumed run may change from the run that wrote its checkpoint (a
 /// longer run.duration to go on further, other timeouts, other thread counts: results do

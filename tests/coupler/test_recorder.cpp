@@ -89,6 +89,8 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["scene_hash"], scene.hash);
+  EXPECT_EQ(j["result_hash"], scene.result_hash);
   EXPECT_EQ(j["coupling_steps"], 3);
   EXPECT_EQ(j["dem_time_step"], 1e-4);
   // Second half of 3 ms: the rows at 2 and 3 ms (gradients 300, 400).
@@ -101,6 +103,27 @@ TEST(Recorder, SeriesFramesBedAndSummaryReadBack) {
   EXPECT_NEAR(j["per_step_ms"]["dem"].get<double>(), 0.5 * 1e3 / 3, 1e-9);
   EXPECT_EQ(j["tracked"]["1"]["fine_diameter"], 0.003);
   EXPECT_NEAR(j["bed_height_growth"].get<double>(), 0.0, 0.0);
+}
+
+// A finished run is kept (scripts/sweep, scripts/study) by its scene's result hash: the thread
+// counts, timeouts and checkpoint interval change no result, every other key does; a resumed
+// run may also take another duration.
+TEST(Scene, TheResultHashLeavesOutOnlyWhatCannotChangeTheResults) {
+  const Scene plain = testing::small_scene();
+  EXPECT_EQ(plain.result_hash, plain.hash);  // none of those keys set: the same text
+  const Scene threads = testing::small_scene({"dem.threads=1", "fluid.threads=3", "run.step_timeout=100",
+                                              "run.connect_timeout=50", "run.checkpoint_interval=0.005"});
+  EXPECT_NE(threads.hash, plain.hash);
+  EXPECT_EQ(threads.result_hash, plain.result_hash);
+  EXPECT_EQ(threads.resume_hash, plain.resume_hash);
+  const Scene longer = testing::small_scene({"run.duration=0.02"});
+  EXPECT_NE(longer.result_hash, plain.result_hash);
+  EXPECT_EQ(longer.resume_hash, plain.resume_hash);
+  for (const char* set : {"gas.viscosity=3.6e-5", "coupling.interval=5e-4", "dem.time_step_fraction=0.02"}) {
+    const Scene other = testing::small_scene({set});
+    EXPECT_NE(other.result_hash, plain.result_hash) << set;
+    EXPECT_NE(other.resume_hash, plain.resume_hash) << set;
+  }
 }
 
 TEST(Recorder, TheRmsSpeedIsOfTheGrainsInTheBoxAndLeavesTheirSpinOut) {

@@ -1,5 +1,6 @@
 // scripts/sweep: one scene at several values of a key through the real processes, a
-// table of the runs, finished runs of the same scene kept when the sweep is run again,
+// table of the runs, finished runs of the same scene kept when the sweep is run again (with
+// other thread counts too),
 // and a bad value refused before anything runs (exit 2, naming the key).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -38,6 +39,17 @@ TEST(Sweep, RunsEveryValueTabulatesThemAndKeepsFinishedRuns) {
   EXPECT_NE(again.output.find("gas.viscosity = 1.8e-5: kept"), std::string::npos) << again.output;
   EXPECT_NE(again.output.find("gas.viscosity = 3.6e-5: kept"), std::string::npos) << again.output;
   EXPECT_EQ(mtime_ns(dir + "/viscosity_1.8e-5/summary.json"), before);
+
+  // Other thread counts and timeouts do not change the results: the runs are still kept.
+  const Finished other =
+      run_command(cmd + " --set dem.threads=2 --set fluid.threads=1 --set run.step_timeout=200", 120);
+  ASSERT_EQ(other.status, 0) << other.output;
+  EXPECT_NE(other.output.find("gas.viscosity = 1.8e-5: kept"), std::string::npos) << other.output;
+  EXPECT_EQ(mtime_ns(dir + "/viscosity_1.8e-5/summary.json"), before);
+  // A longer run is another result: run again.
+  const Finished longer = run_command(cmd + " --set run.duration=0.06", 120);
+  ASSERT_EQ(longer.status, 0) << longer.output;
+  EXPECT_EQ(longer.output.find(": kept"), std::string::npos) << longer.output;
 }
 
 TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
