@@ -1218,32 +1218,40 @@ void SolverState::held_sums() {
 }
 
 double SolverState::kick_drift() {
-  const double h = 0.5 * dt;
-  auto move = [&](std::size_t i) {
-    Vec3 a = (fc[i] + f_ext[i]) * inv_m[i] + g;
-    if (drag) a += (beta[i] * inv_m[i]) * (u[i] - v[i]);
-    v[i] += h * a;
-    w[i] += (h * inv_i[i]) * tc[i];
-    x[i] += dt * v[i];
-    vp[i] = v[i] + h * a;
-    wp[i] = w[i] + (h * inv_i[i]) * tc[i];
-    const Vec3 d = x[i] - x_build[i];
-    // A particle that left through an open face forces the rebuild that removes it.
-    if (any_open && left_face(x[i]) >= 0) return std::numeric_limits<double>::infinity();
-    return dot(d, d);
+  // One loop per case (drag or not, open faces or not), the particle's step inline in it: a
+  // call per particle cost more than the step.
+  auto pass = [&]<bool Drag, bool Open>() {
+    const double h = 0.5 * dt;
+    auto move = [&](std::size_t i) [[gnu::always_inline]] {
+      Vec3 a = (fc[i] + f_ext[i]) * inv_m[i] + g;
+      if constexpr (Drag) a += (beta[i] * inv_m[i]) * (u[i] - v[i]);
+      v[i] += h * a;
+      w[i] += (h * inv_i[i]) * tc[i];
+      x[i] += dt * v[i];
+      vp[i] = v[i] + h * a;
+      wp[i] = w[i] + (h * inv_i[i]) * tc[i];
+      const Vec3 d = x[i] - x_build[i];
+      // A particle that left through an open face forces the rebuild that removes it.
+      if constexpr (Open) {
+        if (left_face(x[i]) >= 0) return std::numeric_limits<double>::infinity();
+      }
+      return dot(d, d);
+    };
+    double moved2 = 0.0;
+    if (n_asleep == 0) {
+      const std::size_t n = x.size();
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
+      for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, move(i));
+    } else {  // the sleeping are held at rest
+      const std::size_t nl = live_list.size();
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
+      for (std::size_t k = 0; k < nl; ++k)
+        if (!asleep[live_list[k]]) moved2 = std::max(moved2, move(live_list[k]));
+    }
+    return moved2;
   };
-  double moved2 = 0.0;
-  if (n_asleep == 0) {
-    const std::size_t n = x.size();
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
-    for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, move(i));
-  } else {  // the sleeping are held at rest
-    const std::size_t nl = live_list.size();
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(max : moved2)
-    for (std::size_t k = 0; k < nl; ++k)
-      if (!asleep[live_list[k]]) moved2 = std::max(moved2, move(live_list[k]));
-  }
-  return moved2;
+  if (drag) return any_open ? pass.template operator()<true, true>() : pass.template operator()<true, false>();
+  return any_open ? pass.template operator()<false, true>() : pass.template operator()<false, false>();
 }
 
 std::vector<std::uint32_t> SolverState::remove_leaving() {
