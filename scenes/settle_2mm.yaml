@@ -1,13 +1,17 @@
-# The paper's 2mm bed (PAPER.md Table 2: 291914 particles): created on a regular lattice that
-# fills the 0.1 x 0.3 x 0.1 m box, the highest layers first, then settled under gravity
-# with no gas. The run stops once the rms particle speed is below run.settle_speed and
+# The paper's 2mm bed (PAPER.md Table 2: 291914 particles), filled as the paper's was: grains
+# that fall from a height onto the bed as it builds up. They start on a regular lattice of
+# 1.4 diameters, the highest layers first, in a box 0.75 m tall (the 0.3 m box of the bed
+# scenes would hold only a lattice of 1.05 diameters, which collapses as a whole into a
+# looser bed: 0.606-0.610 away from the walls against Table 2's 0.619-0.626; docs/RESULTS.md,
+# "The fill sets the packing"), and settle under gravity with no gas. The run stops once
+# the rms particle speed is below run.settle_speed and
 # leaves the settled bed in bed.h5, which the bed_* scenes start from.
 name: settle_2mm
 description: fill and settle the 2mm bed of the paper (DEM only)
 
 box:
   lo: [0.0, 0.0, 0.0]
-  hi: [0.1, 0.3, 0.1]
+  hi: [0.1, 0.75, 0.1]   # the bed scenes' box is 0.3 m tall; the settled bed is 0.2 m
 
 fluid:
   model: none
@@ -17,7 +21,8 @@ dem:
   restitution: 0.5
   friction: 0.1
   # Twice the default step: the settle's answer is a packing, which the default's 0.05 and
-  # 0.1 give alike (docs/PERFORMANCE.md, "The 2 mm settle in 17 minutes"), in half the steps.
+  # 0.1 give alike (docs/PERFORMANCE.md, "The 2 mm settle in 13 minutes"; for this fill, the
+  # 6 mm bed's slab packing 0.6042 and 0.6037: docs/RESULTS.md), in half the steps.
   time_step_fraction: 0.1
 
 particles:
@@ -25,7 +30,7 @@ particles:
     count: 291914
     diameter: 0.002
     density: 1000
-    spacing: 0.0021      # 1.05 diameters: the lattice must hold all of them in the box
+    spacing: 0.0028      # 1.4 diameters: each layer falls onto the one below
     jitter: 4e-05      # 0.02 diameters, so the bed does not crystallise
 
 coupling:

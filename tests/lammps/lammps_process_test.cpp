@@ -32,11 +32,12 @@ std::string run(const std::string& scene, const std::string& out, const std::str
 }
 
 // The 6 mm bed in a quarter of its cross-section (0.05 x 0.05 m instead of 0.1 x 0.1 m, a
-// quarter of its 10,374 grains, the same fill, height and lattice), so that the three
+// quarter of its 10,374 grains, the same fill, height and lattice, the lattice's box 0.8 m
+// tall to hold it), so that the three
 // settles take CI a minute, not five: the packing, the contacts and the gradient compared
 // are those of the same bed settled by each engine. One test, so that the native bed is
 // settled once and every gradient starts from it.
-const std::string kQuarter = " --set 'box.hi=[0.05, 0.3, 0.05]' --set particles.fill.count=2259";
+const std::string kQuarter = " --set 'box.hi=[0.05, 0.8, 0.05]' --set particles.fill.count=2259";
 
 TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes) {
   const std::string dir = fresh_dir("lammps_bed6");
@@ -44,9 +45,10 @@ TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes)
   const double phi_native = json_number(native, "bulk_packing_fraction");
   const double z_native = json_number(native, "mean_contacts");
   ASSERT_NE(native.find("\"settled\": true"), std::string::npos) << native;
-  // The quarter bed packs as the paper's (PAPER.md Table 2: 0.587, the bound of bed_test.cpp)
-  // less the looser layer at its side walls: a layer of about d/2 at 0.05 m walls takes
-  // about 2 x (0.003 / 0.05) = 12% of the cross-section at some 20% lower packing: 0.55 to 0.59.
+  // The quarter bed packs as the whole bed (0.601 over its own height, bed_test.cpp) less the
+  // looser layer at its side walls: a layer of about d/2 at 0.05 m walls takes about
+  // 2 x (0.003 / 0.05) = 12% of the cross-section at some 20% lower packing, 2.4% off: about
+  // 0.587 (measured: 0.584).
   EXPECT_GT(phi_native, 0.54) << native;
   EXPECT_LT(phi_native, 0.60) << native;
   for (int ranks : {1, 2}) {
@@ -72,7 +74,7 @@ TEST(LammpsEngine, SettlesTheSixMillimetreBedAndCarriesTheGasAsTheNativeDemDoes)
     EXPECT_LT(json_number(s, "max_overlap_ratio"), 1.2 * json_number(native, "max_overlap_ratio")) << s;
   }
 
-  // The fixed bed under gas (bed_test.cpp's "below lift-off", 0.6 m/s, 0.45 of lift-off),
+  // The fixed bed under gas (bed_test.cpp's "below lift-off", 0.6 m/s, half of lift-off),
   // every engine from the native settled bed: the same porosity, the same gradient.
   const std::string bed = " --set particles.file=" + dir + "/settle_native/bed.h5 --set gas.inflow_velocity=0.6"
                           " --set run.duration=0.05 --set 'box.hi=[0.05, 0.3, 0.05]' --set 'fluid.cells=[5, 30, 5]'";

@@ -40,14 +40,18 @@ TEST(FluidisedBed, SettlesThenFollowsErgunThenCarriesItsWeight) {
     const Finished f = run_command(run_script() + " " + scene_path("settle_6mm.yaml") + " --out " + dir + "/settle", 900);
     ASSERT_EQ(f.status, 0) << f.output;
     const std::string s = read_file(dir + "/settle/summary.json");
-    // PAPER.md Table 2: bulk packing 0.587 for the 6 mm bed, bed filled to about 0.2 m.
-    EXPECT_NEAR(json_number(s, "bulk_packing_fraction"), 0.587, 0.02) << s;
+    // PAPER.md Table 2 for the 6 mm bed: the bulk packing 0.587 is its grains' volume over the
+    // 0.2 m it fills, and 0.619 the packing away from the walls. The packing over the bed's
+    // own height lies between: above the first for a bed no taller than 0.2 m, below the
+    // second for the looser layers at the walls and the top (measured: 0.601, 0.195 m).
+    EXPECT_GT(json_number(s, "bulk_packing_fraction"), 0.586) << s;  // 0.58664 at 0.2 m
+    EXPECT_LT(json_number(s, "bulk_packing_fraction"), 0.619) << s;
     EXPECT_NEAR(json_number(s, "bed_height"), 0.20, 0.01) << s;
     EXPECT_NE(s.find("\"settled\": true"), std::string::npos) << s;
   }
   {
     SCOPED_TRACE("below lift-off");
-    // v0 = 0.6 m/s is 0.45 of the lift-off velocity (1.34 m/s at eps = 0.413): a fixed
+    // v0 = 0.6 m/s is 0.48 of the lift-off velocity (1.26 m/s by Ergun at eps = 0.396): a fixed
     // bed. The gas settles to its steady state within a few relaxation times
     // eps rho_g / beta (~3e-4 s), so 0.05 s is ample. 10%: the bound of the issue; Di
     // Felice's drag itself departs from Ergun by 4-9% at eps 0.41
