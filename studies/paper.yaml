@@ -6,7 +6,8 @@
 # known to 1% (run.stop_when), at most the paper's 2 s; the resolved references sleep
 # below lift-off (run.skip.sleep: their gradient unchanged to 5e-8, docs/PERFORMANCE.md).
 # Needs the settled beds: runs/settle_{6,4,3,2}mm/bed.h5 (scenes/settle_*.yaml; the 2 mm
-# one is ../shared/beds/settle_2mm.h5). The whole study takes days on 2 cores: the resolved
+# settle takes 26 minutes on two threads; ../shared/beds/settle_2mm.h5 is a 2 mm bed of the
+# looser lattice fill of the settle scenes before, docs/RESULTS.md). The whole study takes days on 2 cores: the resolved
 # 2 mm bed costs about 12 s per coupling step while awake (docs/STUDY.md, "Table 3 to s = 6").
 name: paper
 set:
