@@ -38,10 +38,13 @@ double surface_height(const std::vector<Vec3>& x, const std::vector<double>& r,
 SettleResult settle(Solver& solver, const SettleCriteria& criteria) {
   SettleResult result;
   std::vector<double> mass = solver.masses();
+  std::size_t seen = 0;  // removals whose mass is already zeroed
   while (result.steps < criteria.max_steps) {
     solver.advance(criteria.check_interval);
     result.steps += criteria.check_interval;
-    for (const Removal& g : solver.removed()) mass[g.id] = 0.0;  // it keeps the velocity it left with
+    // A grain that left keeps the velocity it left with: it counts no more.
+    const std::vector<Removal>& left = solver.removed();
+    for (; seen < left.size(); ++seen) mass[left[seen].id] = 0.0;
     const std::vector<Vec3> v = solver.velocities();
     result.rms_speed = rms_speed(v, [&](std::size_t i) { return mass[i]; });
     if (result.rms_speed < criteria.rms_speed) {
