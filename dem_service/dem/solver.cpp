@@ -357,7 +357,7 @@ struct PairBatch {
   static constexpr std::uint32_t kSize = 128;  // listed pairs of the rows at most
   static constexpr std::uint32_t kCross = ~0u;
   // Entries.
-  std::uint32_t pair[kSize], first[kSize], second[kSize], slot[kSize];
+  std::uint32_t pair[kSize], second[kSize], slot[kSize];
   // Slots: in (and the spring, in and out).
   double dx[kSize], dy[kSize], dz[kSize], ri[kSize], rj[kSize];
   double dvpx[kSize], dvpy[kSize], dvpz[kSize];
@@ -466,7 +466,7 @@ class EngineFor final : public LawEngine {
                                   double dt_hist);
   // Rows [i0, i1) of a block, whose listed pairs fit in one PairBatch: their touching pairs
   // evaluated as one batch, then each row summed and finished (or, asleep, held).
-  template <bool Sleepers>
+  template <bool Sleepers, bool Cross>
   void batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1, std::uint32_t& next_cross,
                     double dt_hist, bool kick, bool watch, bool keep);
   template <typename Also, typename Clear, typename Visit>
@@ -724,7 +724,11 @@ void EngineFor<Law, T>::fused_block(std::size_t b, double dt_hist, bool kick, bo
       std::uint32_t i1 = i;
       while (i1 < b1 && i1 - i < kSize && pairs.row_start[i1 + 1] - pairs.row_start[i] <= kSize) ++i1;
       if (i1 > i) {
-        batched_rows<Sleepers>(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
+        // Cross pairs among these rows' pairs (crossing is ascending)?
+        if (next_cross < crossing.size() && crossing[next_cross] < pairs.row_start[i1])
+          batched_rows<Sleepers, true>(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
+        else
+          batched_rows<Sleepers, false>(i, i1, b1, next_cross, dt_hist, kick, watch, keep);
         i = i1 - 1;
         continue;
       }
@@ -799,72 +803,95 @@ template <typename Law, Tangential T>
 // pass), then the touching ones are gathered and evaluated together,
 // then each row in turn sums its pairs in order and is finished. Evaluating the rows'
 // contacts before any of them is kicked changes nothing: a pair (i, j) has j > i, and j
-// is kicked after i's row.
+// is kicked after i's row. Cross: some listed pair of the rows crosses into a later block
+// (only the last rows of a block, with several threads); without, every entry is a slot.
+// The arrays are read through local pointers and the bounds kept in locals: the batch's
+// stores of indices could otherwise alias the pair list, which the compiler then reloads.
 template <typename Law, Tangential T>
-template <bool Sleepers>
+template <bool Sleepers, bool Cross>
 void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1,
                                      std::uint32_t& next_cross, double dt_hist, bool kick, bool watch,
                                      bool keep) {
   using Batch = PairBatch<typename Law::Pair>;
   Batch bt;
-  const std::uint32_t* row = pairs.row_start.data();
-  const std::uint32_t* second = pairs.second.data();
-  std::uint32_t row_end[Batch::kSize];
-  std::uint32_t n_e = 0, n_b = 0;
+  const std::uint32_t* const row = pairs.row_start.data();
+  const std::uint32_t* const second = pairs.second.data();
+  const Vec3* const xs = x.data();
+  const double* const rs_of = r.data();
+  Vec3* const xis = xi.data();
+  std::uint32_t row_end[Batch::kSize];  // entries of rows i0..i end at row_end[i - i0]
+  std::uint32_t n_e = 0, n_b = 0;       // entries, slots (the same without Cross)
   for (std::uint32_t i = i0; i < i1; ++i) {
-    const Vec3 x_i = x[i];
-    const double ri = r[i];
-    const bool held_i = Sleepers && asleep[i];
+    const std::uint32_t p0 = row[i], p1 = row[i + 1];
     if (Sleepers && held_whole(i)) {
       // Every pair held (held_f): only its cross pairs are entries, so that next_cross
       // stays in step.
-      for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
-        bt.pair[n_e] = p;
-        bt.first[n_e] = i;
-        bt.second[n_e] = second[p];
-        bt.slot[n_e] = Batch::kCross;
-        n_e += static_cast<std::uint32_t>(second[p] >= b1);
-      }
-      row_end[i - i0] = n_e;
+      if constexpr (Cross)
+        for (std::uint32_t p = p0; p < p1; ++p) {
+          bt.pair[n_e] = p;
+          bt.second[n_e] = second[p];
+          bt.slot[n_e] = Batch::kCross;
+          n_e += static_cast<std::uint32_t>(second[p] >= b1);
+        }
+      row_end[i - i0] = Cross ? n_e : n_b;
       continue;
     }
-    for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
+    const Vec3 x_i = xs[i];
+    const double ri = rs_of[i];
+    const bool held_i = Sleepers && asleep[i];
+    for (std::uint32_t p = p0; p < p1; ++p) {
       const std::uint32_t j = second[p];
-      const Vec3 d = x_i - x[j];
-      const double rs = ri + r[j];
-      const bool touch = dot(d, d) < rs * rs, crossing_pair = j >= b1;
+      const Vec3 d = x_i - xs[j];
+      const double rj = rs_of[j], rs = ri + rj;
+      const bool touch = dot(d, d) < rs * rs, crossing_pair = Cross && j >= b1;
       const bool held_pair = held_i && asleep[j];
-      bt.pair[n_e] = p;
-      bt.first[n_e] = i;
-      bt.second[n_e] = j;
-      bt.slot[n_e] = crossing_pair ? Batch::kCross : n_b;
+      const std::uint32_t at = Cross ? n_e : n_b;
+      bt.pair[at] = p;
+      bt.second[at] = j;
+      if constexpr (Cross) bt.slot[at] = crossing_pair ? Batch::kCross : n_b;
       // The geometry of the next slot, kept if this pair is it (overwritten if not).
       bt.dx[n_b] = d.x, bt.dy[n_b] = d.y, bt.dz[n_b] = d.z;
-      bt.ri[n_b] = ri, bt.rj[n_b] = r[j];
+      bt.ri[n_b] = ri, bt.rj[n_b] = rj;
       // Without a branch: whether a listed pair touches is a coin toss in a packed bed. A
       // held pair is no entry (held_f has its force) unless it crosses.
-      n_e += static_cast<std::uint32_t>((touch & !held_pair) | crossing_pair);
+      if constexpr (Cross) n_e += static_cast<std::uint32_t>((touch & !held_pair) | crossing_pair);
       n_b += static_cast<std::uint32_t>(touch & !crossing_pair & !held_pair);
-      if constexpr (kFriction) xi[p] *= static_cast<double>(touch);
-      if (keep && !held_pair) pf[p] = Vec3{};
+      if constexpr (kFriction) xis[p] *= static_cast<double>(touch);
     }
-    row_end[i - i0] = n_e;
+    row_end[i - i0] = Cross ? n_e : n_b;
+    if (keep)
+      for (std::uint32_t p = p0; p < p1; ++p)
+        if (!(held_i && asleep[second[p]])) pf[p] = Vec3{};
   }
-  for (std::uint32_t e = 0; e < n_e; ++e) {
-    const std::uint32_t k = bt.slot[e];
-    if (k == Batch::kCross) continue;
-    const std::uint32_t i = bt.first[e], j = bt.second[e], p = bt.pair[e];
-    const Vec3 dvp = vp[i] - vp[j];
-    bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
-    bt.wpix[k] = wp[i].x, bt.wpiy[k] = wp[i].y, bt.wpiz[k] = wp[i].z;
-    bt.wpjx[k] = wp[j].x, bt.wpjy[k] = wp[j].y, bt.wpjz[k] = wp[j].z;
-    bt.pc[k] = pc[p];
-    if constexpr (kFriction) {
-      const Vec3 dv = v[i] - v[j];
-      bt.dvx[k] = dv.x, bt.dvy[k] = dv.y, bt.dvz[k] = dv.z;
-      bt.wix[k] = w[i].x, bt.wiy[k] = w[i].y, bt.wiz[k] = w[i].z;
-      bt.wjx[k] = w[j].x, bt.wjy[k] = w[j].y, bt.wjz[k] = w[j].z;
-      bt.xix[k] = xi[p].x, bt.xiy[k] = xi[p].y, bt.xiz[k] = xi[p].z;
+  {
+    const Vec3* const vps = vp.data();
+    const Vec3* const wps = wp.data();
+    const Vec3* const vs = v.data();
+    const Vec3* const ws = w.data();
+    const typename Law::Pair* const pcs = pc.data();
+    std::uint32_t e = 0;
+    for (std::uint32_t i = i0; i < i1; ++i) {
+      const std::uint32_t e1 = row_end[i - i0];
+      if (e == e1) continue;
+      const Vec3 vp_i = vps[i], wp_i = wps[i], v_i = vs[i], w_i = ws[i];
+      for (; e < e1; ++e) {
+        const std::uint32_t k = Cross ? bt.slot[e] : e;
+        if (Cross && k == Batch::kCross) continue;
+        const std::uint32_t j = bt.second[e], p = bt.pair[e];
+        const Vec3 dvp = vp_i - vps[j];
+        bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
+        bt.wpix[k] = wp_i.x, bt.wpiy[k] = wp_i.y, bt.wpiz[k] = wp_i.z;
+        const Vec3 wp_j = wps[j];
+        bt.wpjx[k] = wp_j.x, bt.wpjy[k] = wp_j.y, bt.wpjz[k] = wp_j.z;
+        bt.pc[k] = pcs[p];
+        if constexpr (kFriction) {
+          const Vec3 dv = v_i - vs[j], w_j = ws[j], xp = xis[p];
+          bt.dvx[k] = dv.x, bt.dvy[k] = dv.y, bt.dvz[k] = dv.z;
+          bt.wix[k] = w_i.x, bt.wiy[k] = w_i.y, bt.wiz[k] = w_i.z;
+          bt.wjx[k] = w_j.x, bt.wjy[k] = w_j.y, bt.wjz[k] = w_j.z;
+          bt.xix[k] = xp.x, bt.xiy[k] = xp.y, bt.xiz[k] = xp.z;
+        }
+      }
     }
   }
   // Four contacts at once where the processor has AVX2 (without FMA, so the results are
@@ -872,12 +899,15 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) evaluate_batch_avx2(law, bt, n_b, dt_hist);
   else evaluate_batch(law, bt, n_b, dt_hist);
+  Vec3* const fcs = fc.data();
+  Vec3* const tcs = tc.data();
   std::uint32_t e = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
-    Vec3 f = fc[i], t = tc[i];
-    for (; e < row_end[i - i0]; ++e) {
-      const std::uint32_t k = bt.slot[e], p = bt.pair[e], j = bt.second[e];
-      if (k == Batch::kCross) {  // its force as evaluated, in its place (0 if held)
+    Vec3 f = fcs[i], t = tcs[i];
+    const std::uint32_t e1 = row_end[i - i0];
+    for (; e < e1; ++e) {
+      const std::uint32_t k = Cross ? bt.slot[e] : e, p = bt.pair[e], j = bt.second[e];
+      if (Cross && k == Batch::kCross) {  // its force as evaluated, in its place (0 if held)
         const std::uint32_t c = next_cross++;
         f += cross_f[c];
         if constexpr (kTorques) t -= cross_ti[c];
@@ -886,13 +916,13 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       }
       const Vec3 fk{bt.fx[k], bt.fy[k], bt.fz[k]};
       f += fk;
-      fc[j] -= fk;
+      fcs[j] -= fk;
       if constexpr (kTorques) {
         const Vec3 nxt{bt.nxtx[k], bt.nxty[k], bt.nxtz[k]};
         t -= bt.ai[k] * nxt;
-        if (!(Sleepers && asleep[j])) tc[j] -= bt.aj[k] * nxt;
+        if (!(Sleepers && asleep[j])) tcs[j] -= bt.aj[k] * nxt;
       }
-      if constexpr (kFriction) xi[p] = Vec3{bt.xix[k], bt.xiy[k], bt.xiz[k]};
+      if constexpr (kFriction) xis[p] = Vec3{bt.xix[k], bt.xiy[k], bt.xiz[k]};
       if (keep) pf[p] = fk;
     }
     if (Sleepers && asleep[i]) {  // held: its sum is its wake test (if live)
