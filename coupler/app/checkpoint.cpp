@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 
 #include "core/bytes.hpp"
@@ -118,6 +119,7 @@ void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const Cou
   f.text["dem_format"] = c.dem.format;
   f.text["fluid_format"] = c.fluid.format;
   f.text["time"] = std::to_string(static_cast<double>(c.tick) * c.time_step);
+  if (c.wall_seconds >= 0.0) f.text["wall_seconds"] = std::to_string(c.wall_seconds);
   ByteWriter head;  // the numbers a resume checks, bit for bit
   head_image(head, c);
   f.images["run"] = head.take();
@@ -162,6 +164,13 @@ Checkpoint read_checkpoint(const std::string& out_dir, const Scene& scene) {
   c.resume_hash = text("resume_hash");
   c.dem.format = text("dem_format");
   c.fluid.format = text("fluid_format");
+  if (const std::string wall = text("wall_seconds"); !wall.empty()) {
+    char* end = nullptr;
+    const double w = std::strtod(wall.c_str(), &end);
+    if (end != wall.c_str() + wall.size() || !(w >= 0.0))
+      throw InputError("--resume", path + " holds an impossible wall time '" + wall + "' (damaged)");
+    c.wall_seconds = w;
+  }
   try {
     ByteReader head(f.images.at("run"), "the checkpoint's run image");
     head_image(head, c);

@@ -30,6 +30,9 @@ struct Checkpoint {
   plumbing::RunFile::Continue output;       ///< where run.h5 stands
   std::vector<plumbing::XdmfFrame> frames;  ///< the frames in run.h5, for run.xdmf
   ServiceImage dem, fluid;                  ///< fluid: empty without gas
+  /// The run's wall time when it was written, over every process of it until then [s];
+  /// < 0: not known (a checkpoint of an older coupler, or of a run resumed from one).
+  double wall_seconds = -1.0;
 };
 
 /// `out_dir`/checkpoint.h5.

@@ -150,6 +150,7 @@ void Orchestrator::restore() {
     throw InputError("run.duration", "the checkpoint is at t = " + std::to_string(time_.seconds(c.tick)) +
                                          " s, at or past the end of this run: give a longer run.duration to go on");
   load_state(c.state, state_);
+  recorder_.restored(state_);
   if (state_.interval.level < 0 || state_.interval.level > kIntervalLevels ||
       c.tick % state_.interval.ticks(n) != 0)
     throw InputError("--resume", "the checkpoint is not at a coupling step (damaged)");
@@ -192,6 +193,7 @@ void Orchestrator::write_checkpoint(RunReport& report) {
   c.state = save_state(state_);
   if (interphase_) c.interphase = interphase_->save();
   c.output = recorder_.flush_for_checkpoint();
+  c.wall_seconds = recorder_.run_wall();
   c.frames = recorder_.frames();
   // The end frame of a run that stops off the frame grid (run.duration, a stop rule) is not
   // one of a run that goes on: left out here, a resume cuts it like anything written later.
@@ -220,7 +222,7 @@ int Orchestrator::run() {
   RunReport report;
   try {
     if (resume_) {
-      recorder_.resume(resume_->output, resume_->frames, resume_->tick);
+      recorder_.resume(resume_->output, resume_->frames, resume_->tick, resume_->wall_seconds);
       report.resumed_from = static_cast<double>(resume_->tick) * resume_->time_step;
     } else {
       recorder_.start();

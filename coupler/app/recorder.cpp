@@ -80,6 +80,8 @@ Recorder::Recorder(const Scene& scene, std::string out_dir)
 
 Recorder::~Recorder() = default;
 
+double Recorder::run_wall() const { return wall_before_ < 0.0 ? -1.0 : wall_before_ + since(start_); }
+
 void Recorder::start() {
   start_ = last_progress_ = Clock::now();
   write_running();
@@ -90,9 +92,10 @@ void Recorder::start() {
 }
 
 void Recorder::resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames,
-                      Tick from) {
+                      Tick from, double wall_before) {
   start_ = last_progress_ = Clock::now();
   first_tick_ = from;
+  wall_before_ = wall_before;
   write_running();
   run_ = std::make_unique<plumbing::RunFile>(out_dir_ + "/run.h5", at);
   run_->set_attribute("scene", scene_.text);  // the resumed run's (run.duration may differ)
@@ -311,12 +314,18 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   Json j;
   j["status"] = r.status;
   if (!r.error.empty()) j["error"] = r.error;
-  if (r.resumed_from >= 0.0) j["resumed_from_time"] = r.resumed_from;  // wall and costs: this process only
+  if (r.resumed_from >= 0.0) {
+    // wall_seconds: the whole run's, the processes before this one included (the wall time
+    // they took to reach the checkpoint), or this process's where that is not known
+    // (wall_seconds_before null: a checkpoint of an older coupler).
+    j["resumed_from_time"] = r.resumed_from;
+    j["wall_seconds_before"] = wall_before_ >= 0.0 ? Json(wall_before_) : Json(nullptr);
+  }
   if (r.checkpoints > 0) j["checkpoint"] = {{"file", "checkpoint.h5"}, {"time", r.checkpoint_time}, {"written", r.checkpoints}};
   j["scene"] = scene_.name;
   j["scene_hash"] = scene_.hash;
   j["result_hash"] = scene_.result_hash;
-  j["wall_seconds"] = wall;
+  j["wall_seconds"] = wall_before_ >= 0.0 ? wall_before_ + wall : wall;
   j["sim_seconds"] = time_.seconds(s.tick);
   j["particles"] = p.position.size();
   if (scene_.open_domain())
@@ -443,19 +452,23 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
   if (fluid)  // where the cells of run.h5's fields lie
     j["grid"] = {
         {"cells", {grid_.nx, grid_.ny, grid_.nz}}, {"lo", vec(grid_.lo)}, {"hi", vec(grid_.hi)}};
+  // Of this process, as its wall time and the services' costs in r (a resumed run's state
+  // carries the costs of the processes before it).
+  const double mapping = s.costs.mapping - costs_before_.mapping, forces = s.costs.forces - costs_before_.forces,
+               output = s.costs.output - costs_before_.output;
   Json share = Json::object();
   if (wall > 0) {
     share = {{"dem", r.dem.compute_seconds / wall}, {"fluid", r.fluid.compute_seconds / wall},
-             {"mapping", s.costs.mapping / wall},   {"forces", s.costs.forces / wall},
-             {"output", s.costs.output / wall},     {"messaging", messaging / wall}};
+             {"mapping", mapping / wall},           {"forces", forces / wall},
+             {"output", output / wall},             {"messaging", messaging / wall}};
   }
   j["wall_share"] = share;
-  if (s.coupling_steps > 0) {  // the cost of one coupling step, by part
-    const double per = 1e3 / static_cast<double>(s.coupling_steps);
+  if (s.coupling_steps > steps_before_) {  // the cost of one coupling step, by part
+    const double per = 1e3 / static_cast<double>(s.coupling_steps - steps_before_);
     j["per_step_ms"] = {{"dem", r.dem.compute_seconds * per},
                         {"fluid", r.fluid.compute_seconds * per},
-                        {"mapping", s.costs.mapping * per},
-                        {"forces", s.costs.forces * per},
+                        {"mapping", mapping * per},
+                        {"forces", forces * per},
                         {"messaging", messaging * per},
                         {"waiting_for_dem", r.dem.wait_seconds * per},
                         {"waiting_for_fluid", r.fluid.wait_seconds * per}};

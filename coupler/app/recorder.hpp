@@ -43,8 +43,19 @@ class Recorder {
   void start();
   /// As start(), for a resumed run: takes up run.h5 where `at` says (cutting off what the
   /// stopped run wrote after its checkpoint) with the frames `frames`; `from` is the step of
-  /// the checkpoint, where this process's rates and ETA count from.
-  void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames, Tick from);
+  /// the checkpoint, where this process's rates and ETA count from; `wall_before` [s] is
+  /// the run's wall time until the checkpoint (Checkpoint::wall_seconds; < 0: not known).
+  void resume(const plumbing::RunFile::Continue& at, const std::vector<plumbing::XdmfFrame>& frames, Tick from,
+              double wall_before);
+  /// The run's wall time so far over all its processes [s]; < 0 when an earlier part of
+  /// it is not known.
+  double run_wall() const;
+  /// A resumed run's state as restored from the checkpoint: summary.json's wall_share and
+  /// per_step_ms are of this process (its costs and coupling steps since then).
+  void restored(const CouplerState& state) {
+    costs_before_ = state.costs;
+    steps_before_ = state.coupling_steps;
+  }
   /// Throws RunError unless the disk has room for a checkpoint of `bytes`.
   void check_room_for_checkpoint(double bytes) const { check_space(out_dir_ + "/checkpoint.h5", 2.0 * bytes + 65536.0); }
   /// Flushes run.h5 and says where it stands (for a checkpoint).
@@ -79,6 +90,9 @@ class Recorder {
   TimeBase time_;
   Tick end_tick_ = 0;
   Tick first_tick_ = 0;  ///< the step this process started from (a resumed run's checkpoint)
+  double wall_before_ = 0.0;  ///< the run's wall time before this process [s]; < 0: not known
+  CouplerCosts costs_before_;  ///< the costs of the processes before this one (restored())
+  std::size_t steps_before_ = 0;  ///< their coupling steps
   std::unique_ptr<plumbing::RunFile> run_;
   std::vector<plumbing::XdmfFrame> frames_;  ///< those in run.h5, for run.xdmf
   void write_index() const;  ///< run.xdmf for frames_

@@ -126,13 +126,16 @@ TEST_P(Resume, AKilledRunResumedIsBitIdenticalToOneThatRanThrough) {
   }
   if (std::string(c.name) == "poured") {
     // The resumed process's rate counts its own steps, from the checkpoint, over its own
-    // wall time (it counted every step from t = 0 before).
+    // wall time (it counted every step from t = 0 before); wall_seconds is the whole run's,
+    // the killed process's until its checkpoint (wall_seconds_before) and this one's.
     const std::string s = read_file(cut + "/summary.json");
     const double own = json_number(s, "dem_steps") -
                        std::round(json_number(s, "resumed_from_time") / json_number(s, "dem_time_step"));
     ASSERT_GT(own, 0.0) << s;
     EXPECT_LT(own, json_number(s, "dem_steps")) << s;
-    EXPECT_NEAR(json_number(s, "particle_steps_per_second") * json_number(s, "wall_seconds") /
+    const double before = json_number(s, "wall_seconds_before");
+    EXPECT_GT(before, 0.0) << s;
+    EXPECT_NEAR(json_number(s, "particle_steps_per_second") * (json_number(s, "wall_seconds") - before) /
                     (own * json_number(s, "particles")), 1.0, 1e-9) << s;
   }
   if (std::string(c.name) == "asleep") {  // the skips were exercised across the checkpoint
@@ -164,6 +167,13 @@ TEST_P(Interrupt, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
   const Finished r = run_command(run_script() + " " + args + " --resume " + cut, 300);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(compare(whole, cut), "");
+  // The resumed run's wall time includes the interrupted process's until its checkpoint,
+  // which it wrote before its own summary (so no later than that summary's wall time).
+  const std::string resumed = read_file(cut + "/summary.json");
+  const double before = json_number(resumed, "wall_seconds_before");
+  EXPECT_GT(before, 0.0) << resumed;
+  EXPECT_LE(before, json_number(summary, "wall_seconds")) << summary << resumed;
+  EXPECT_GT(json_number(resumed, "wall_seconds"), before) << resumed;
 }
 
 std::string case_name(const testing::TestParamInfo<Case>& i) { return i.param.name; }

@@ -2,7 +2,8 @@
 """scripts/study through the real processes on a tiny bed (tests/process/tiny_bed.yaml):
 study file errors exit 2 naming the entry before anything runs; a study stopped by Ctrl-C
 keeps its finished points and goes on without rerunning them; study.csv holds the runs'
-own summary.json numbers, and every plot is written. BUILD_DIR names the build."""
+own summary.json numbers, and every plot is written; a point stopped and resumed costs its
+processes together. BUILD_DIR names the build."""
 import csv
 import json
 import os
@@ -134,6 +135,12 @@ class TinyStudy(unittest.TestCase):
                     s = json.load(f)
                 for key in ("dpdy_mean", "dpdy_std", "wall_seconds", "sim_seconds", "bed_porosity"):
                     self.assertEqual(float(r[key]), s[key], key)
+                if "resumed_from_time" in s:  # the point Ctrl-C stopped, if it had a checkpoint by then
+                    self.assertGreater(s["wall_seconds_before"], 0.0)
+                    with open(os.path.join(r["run"], "study_point.json")) as f:
+                        cost = json.load(f)
+                    self.assertEqual(len(cost["segments"]), 2, cost)
+                    self.assertAlmostEqual(float(r["cpu_seconds"]), sum(x["cpu_seconds"] for x in cost["segments"]))
                 self.assertEqual(float(r["velocity"]), s["inflow_velocity"])
                 # s = d_c / d_f: 1 resolved, 2 for 6 mm grains standing for 3 mm.
                 self.assertAlmostEqual(float(r["s_ratio"]), 1.0 if r["config"] == "reference" else 2.0, places=9)
@@ -145,6 +152,70 @@ class TinyStudy(unittest.TestCase):
                 self.assertIn("Cheapest on bed b6: within 2% below lift-off:", f.read())
             for name in ("study.md", "bed_b6.png", "cross_section_b6.png", "time_vs_error.png", "speedup_vs_s.png"):
                 self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
+
+
+def load_study():
+    """scripts/study as a module (it has no .py suffix)."""
+    import importlib.machinery
+    import importlib.util
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    loader = importlib.machinery.SourceFileLoader("study_script", STUDY)
+    spec = importlib.util.spec_from_loader("study_script", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+class Usage:
+    def __init__(self, user, system):
+        self.ru_utime, self.ru_stime = user, system
+
+
+class Costs(unittest.TestCase):
+    """A point's cost over the processes that ran it: the study's segments (study_point.json)
+    and the coupler's wall time of a resumed run."""
+
+    def setUp(self):
+        self.study = load_study()
+        self.dir = tempfile.TemporaryDirectory()
+        self.point = {"dir": self.dir.name}
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def summary(self, **fields):
+        with open(os.path.join(self.dir.name, "summary.json"), "w") as f:
+            json.dump(fields, f)
+
+    def test_a_point_stopped_and_resumed_costs_both_processes(self):
+        self.summary(status="interrupted", sim_seconds=0.02, checkpoint={"time": 0.02})
+        first = self.study.record_segment(self.point, Usage(3.0, 0.5), 4.0, 130)
+        self.assertEqual(first["cpu_seconds"], 3.5)
+        # The next launch resumes it: the segments recorded are taken up again.
+        self.point = {"dir": self.dir.name, "segments": self.study.point_segments(self.dir.name)}
+        self.summary(status="ok", sim_seconds=0.04, resumed_from_time=0.02, wall_seconds_before=3.9)
+        cost = self.study.record_segment(self.point, Usage(2.0, 0.25), 2.5, 0)
+        self.assertEqual(cost["cpu_seconds"], 3.5 + 2.25)
+        self.assertEqual(cost["wall_seconds"], 4.0 + 2.5)
+        self.assertEqual(len(cost["segments"]), 2)
+
+    def test_a_resumed_point_whose_first_process_was_not_recorded_has_no_cpu_time(self):
+        # Killed without the study's record (a crash): the resumed process alone is known.
+        self.summary(status="ok", sim_seconds=0.04, resumed_from_time=0.02, wall_seconds_before=3.9)
+        self.assertIsNone(self.study.record_segment(self.point, Usage(2.0, 0.25), 2.5, 0)["cpu_seconds"])
+        # Recorded, but resumed from a later checkpoint than the record's.
+        self.summary(status="interrupted", sim_seconds=0.01, checkpoint={"time": 0.01})
+        self.point = {"dir": self.dir.name}
+        self.study.record_segment(self.point, Usage(1.0, 0.0), 1.0, 130)
+        self.summary(status="ok", sim_seconds=0.04, resumed_from_time=0.02, wall_seconds_before=3.9)
+        self.assertIsNone(self.study.record_segment(self.point, Usage(2.0, 0.0), 2.5, 0)["cpu_seconds"])
+
+    def test_a_run_resumed_by_an_older_coupler_is_not_costed(self):
+        self.assertTrue(self.study.costed({"status": "ok", "wall_seconds": 5.0}))
+        self.assertTrue(self.study.costed({"resumed_from_time": 0.02, "wall_seconds_before": 3.9}))
+        self.assertFalse(self.study.costed({"resumed_from_time": 0.02, "wall_seconds_before": None}))
+        self.assertFalse(self.study.costed({"resumed_from_time": 0.02}))
 
 
 if __name__ == "__main__":
