@@ -216,6 +216,9 @@ class Costs(unittest.TestCase):
         self.assertTrue(self.study.costed({"resumed_from_time": 0.02, "wall_seconds_before": 3.9}))
         self.assertFalse(self.study.costed({"resumed_from_time": 0.02, "wall_seconds_before": None}))
         self.assertFalse(self.study.costed({"resumed_from_time": 0.02}))
+        # Such a point, not yet run again, is tabulated as not run (its old summary not read).
+        self.summary(status="ok", sim_seconds=0.04, resumed_from_time=0.02)
+        self.assertEqual(self.study.failure(self.dir.name)["status"], "not run")
 
 
 if __name__ == "__main__":
