@@ -154,6 +154,10 @@ int main(int argc, char** argv) {
       // The stability criteria from the scene alone (the run prints them again from the
       // DEM's answer); a hard limit passed is refused here too (exit 2).
       cgc::coupler::GuardInputs in = cgc::coupler::estimate_inputs(scene);
+      // What a run costs at most, in DEM particle-steps: its particles over run.duration at
+      // this step (0: the step is left to the DEM, another contact law); scripts/study's ETA.
+      std::cout << "run_duration: " << scene.run.duration << "\n"
+                << "dem_time_step_estimate: " << in.dt << "\n";
       if (scene.coupling.adaptive) {
         const int level = cgc::coupler::start_level(scene, in);
         in.interval = scene.coupling.interval / static_cast<double>(1 << level);
