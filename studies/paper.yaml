@@ -13,27 +13,33 @@ name: paper
 set:
   run.duration: 2.0
   run.stop_when: {tolerance: 1.0e-2}
+# The fastest point of each bed, 0.55-0.85 m/s above its lift-off, slugs with gas jets of
+# 8-10 m/s that pass the gas's explicit bound at the paper's fixed 1 ms (the resolved 4 mm
+# bed at 1.8 m/s was refused at t = 1.27 s): there the coupling interval is automatic, 1 ms
+# at most, halved where the gas needs it (docs/STUDY.md). A variant's own interval wins.
+anchors:
+  fast: &fast {coupling.interval: auto, coupling.max_interval: 1.0e-3}
 beds:
   - name: 4mm
     scene: scenes/bed_cg_4mm.yaml
     reference: {scene: scenes/bed_4mm.yaml, set: {run.skip.sleep: true}}
-    velocities: [0.4, 0.8, 1.0, 1.2, 1.4, 1.8]
+    velocities: [0.4, 0.8, 1.0, 1.2, 1.4, {velocity: 1.8, set: *fast}]
   - name: 3mm
     scene: scenes/bed_cg_3mm.yaml
     reference: {scene: scenes/bed_3mm.yaml, set: {run.skip.sleep: true}}
-    velocities: [0.3, 0.6, 0.8, 1.0, 1.2, 1.6]
+    velocities: [0.3, 0.6, 0.8, 1.0, 1.2, {velocity: 1.6, set: *fast}]
   - name: 2mm
     scene: scenes/bed_cg_2mm.yaml
     reference: {scene: scenes/bed_2mm.yaml, set: {run.skip.sleep: true}}
-    velocities: [0.3, 0.5, 0.7, 0.9, 1.2]
+    velocities: [0.3, 0.5, 0.7, 0.9, {velocity: 1.2, set: *fast}]
   - name: 1.5mm
     scene: scenes/bed_cg_2mm.yaml
     set: {particles.file_fine_diameter: 0.0015}
-    velocities: [0.2, 0.4, 0.6, 0.8, 1.0]
+    velocities: [0.2, 0.4, 0.6, 0.8, {velocity: 1.0, set: *fast}]
   - name: 1mm
     scene: scenes/bed_cg_2mm.yaml
     set: {particles.file_fine_diameter: 0.001}
-    velocities: [0.1, 0.2, 0.3, 0.5, 0.8]
+    velocities: [0.1, 0.2, 0.3, 0.5, {velocity: 0.8, set: *fast}]
 variants:
   - name: constant_k
   - name: kappa_k

@@ -167,6 +167,40 @@ def load_study():
     return module
 
 
+class VelocityOverrides(unittest.TestCase):
+    """A velocity given as {velocity: V, set: {...}} sets its own points alone, under the
+    variant's own overrides, so that a knob of the interval still wins at that velocity."""
+
+    def setUp(self):
+        self.study = load_study()
+
+    def points(self, text):
+        with tempfile.TemporaryDirectory() as d:
+            _, points = self.study.load(write(d, text), {})
+            return {(p["config"], p["velocity"]): p["sets"] for p in points}
+
+    def test_the_overrides_reach_that_velocity_only(self):
+        text = TINY.replace("velocities: [0.5, 3.0]",
+                            "velocities: [0.5, {velocity: 3.0, set: {coupling.interval: auto}}]")
+        text += "  - name: coupling_2ms\n    set: {coupling.interval: 2.0e-3}\n"
+        sets = self.points(text)
+        self.assertEqual(len(sets), 6)
+        self.assertNotIn("coupling.interval", sets[("reference", 0.5)])
+        self.assertEqual(sets[("reference", 3.0)]["coupling.interval"], "auto")
+        self.assertEqual(sets[("coarse", 3.0)]["coupling.interval"], "auto")
+        self.assertEqual(sets[("coupling_2ms", 3.0)]["coupling.interval"], "0.002")
+        self.assertEqual(sets[("coarse", 3.0)]["gas.inflow_velocity"], "3.0")
+
+    def test_a_bad_velocity_entry_is_named(self):
+        for entry, message in (("{velocity: fast}", "velocities[1]: a velocity must be a number"),
+                               ("{velocity: 3.0, sett: {}}", "unknown key 'sett'"),
+                               ("0.5", "gives a velocity twice")):
+            text = TINY.replace("velocities: [0.5, 3.0]", f"velocities: [0.5, {entry}]")
+            with self.assertRaises(self.study.StudyError) as e:
+                self.points(text)
+            self.assertIn(message, str(e.exception))
+
+
 class Usage:
     def __init__(self, user, system):
         self.ru_utime, self.ru_stime = user, system
