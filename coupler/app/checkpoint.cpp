@@ -120,6 +120,7 @@ void write_checkpoint(const std::string& out_dir, const Checkpoint& c, const Cou
   f.text["fluid_format"] = c.fluid.format;
   f.text["time"] = std::to_string(static_cast<double>(c.tick) * c.time_step);
   if (c.wall_seconds >= 0.0) f.text["wall_seconds"] = std::to_string(c.wall_seconds);
+  f.text["quiet_steps"] = std::to_string(c.quiet_steps);
   ByteWriter head;  // the numbers a resume checks, bit for bit
   head_image(head, c);
   f.images["run"] = head.take();
@@ -170,6 +171,13 @@ Checkpoint read_checkpoint(const std::string& out_dir, const Scene& scene) {
     if (end != wall.c_str() + wall.size() || !(w >= 0.0))
       throw InputError("--resume", path + " holds an impossible wall time '" + wall + "' (damaged)");
     c.wall_seconds = w;
+  }
+  if (const std::string quiet = text("quiet_steps"); !quiet.empty()) {
+    char* end = nullptr;
+    const unsigned long long q = std::strtoull(quiet.c_str(), &end, 10);
+    if (end != quiet.c_str() + quiet.size() || quiet[0] == '-')
+      throw InputError("--resume", path + " holds an impossible count of quiet steps '" + quiet + "' (damaged)");
+    c.quiet_steps = static_cast<std::size_t>(q);
   }
   try {
     ByteReader head(f.images.at("run"), "the checkpoint's run image");

@@ -33,6 +33,8 @@ struct Checkpoint {
   /// The run's wall time when it was written, over every process of it until then [s];
   /// < 0: not known (a checkpoint of an older coupler, or of a run resumed from one).
   double wall_seconds = -1.0;
+  /// The quiet steps taken before it (CouplerState::quiet_steps; 0 in an older checkpoint).
+  std::size_t quiet_steps = 0;
 };
 
 /// `out_dir`/checkpoint.h5.

@@ -37,6 +37,9 @@ struct GasHoldRule {
   Grid grid;  ///< the gas grid
   /// gas.inflow_schedule (time [s], superficial velocity [m/s]); empty: a constant inflow.
   std::vector<std::pair<double, double>> inflow_schedule;
+  /// run.skip.quiet_steps: a step in which nothing can change (every particle asleep, the
+  /// gas held and holding) exchanges no message (scheme.hpp, CouplingScheme::catch_up).
+  bool quiet_steps = false;
 };
 
 /// Whether the step from state.tick to `next` may hold the gas (after the porosity of the

@@ -110,18 +110,20 @@ void Orchestrator::set_up() {
   SchemeParts parts{links_->dem(), interphase_ ? &links_->fluid() : nullptr, interphase_.get(), {}};
   const Scene::Run::Skip& skip = scene_.run.skip;
   parts.hold = {skip.steady_gas,      skip.gas_tolerance,       time_.ticks(skip.gas_max_hold),
-                time_.dt,             scene_.grid(),            scene_.gas.inflow_schedule};
+                time_.dt,             scene_.grid(),            scene_.gas.inflow_schedule,
+                skip.quiet_steps};
   scheme_ = make_scheme(interphase_ ? scene_.coupling.scheme : "dem_only", parts);
 }
 
 bool Orchestrator::answer_known() {
   const double t = time_.seconds(state_.tick);
-  const double speed = Recorder::rms_speed(state_);
-  if (scene_.run.settle_speed > 0.0 && t >= scene_.run.settle_min_time && speed < scene_.run.settle_speed) {
-    state_.stop.reason = "settled";
-    log::info("settled at t = ", t, " s: rms speed ", speed, " m/s < ", scene_.run.settle_speed,
-              " m/s (run.settle_speed)");
-    return true;
+  if (scene_.run.settle_speed > 0.0 && t >= scene_.run.settle_min_time) {
+    if (const double speed = Recorder::rms_speed(state_); speed < scene_.run.settle_speed) {
+      state_.stop.reason = "settled";
+      log::info("settled at t = ", t, " s: rms speed ", speed, " m/s < ", scene_.run.settle_speed,
+                " m/s (run.settle_speed)");
+      return true;
+    }
   }
   const auto& rule = scene_.run.stop_when;
   if (!rule.enabled) return false;
@@ -150,6 +152,7 @@ void Orchestrator::restore() {
     throw InputError("run.duration", "the checkpoint is at t = " + std::to_string(time_.seconds(c.tick)) +
                                          " s, at or past the end of this run: give a longer run.duration to go on");
   load_state(c.state, state_);
+  state_.quiet_steps = c.quiet_steps;
   recorder_.restored(state_);
   if (state_.interval.level < 0 || state_.interval.level > kIntervalLevels ||
       c.tick % state_.interval.ticks(n) != 0)
@@ -179,6 +182,7 @@ void Orchestrator::restore() {
 
 void Orchestrator::write_checkpoint(RunReport& report) {
   const auto t0 = std::chrono::steady_clock::now();
+  scheme_->catch_up(false, state_);  // the services' images are of state_.tick
   links_->dem().request_checkpoint(state_.tick);
   if (interphase_) links_->fluid().request_checkpoint(state_.tick);
   Checkpoint c;
@@ -194,6 +198,7 @@ void Orchestrator::write_checkpoint(RunReport& report) {
   if (interphase_) c.interphase = interphase_->save();
   c.output = recorder_.flush_for_checkpoint();
   c.wall_seconds = recorder_.run_wall();
+  c.quiet_steps = state_.quiet_steps;
   c.frames = recorder_.frames();
   // The end frame of a run that stops off the frame grid (run.duration, a stop rule) is not
   // one of a run that goes on: left out here, a resume cuts it like anything written later.
@@ -285,6 +290,7 @@ int Orchestrator::run() {
         checkpointed = state_.tick;
       }
     }
+    scheme_->catch_up(true, state_);  // the spins, for bed.h5
     // The last state is kept too: when the run was interrupted (to go on later), and at the
     // end of a run that writes checkpoints (to go on with a longer run.duration).
     if (checkpoints && checkpointed != state_.tick && (report.status == "interrupted" || ticks_per_checkpoint > 0))

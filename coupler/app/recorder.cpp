@@ -446,6 +446,7 @@ void Recorder::finish(const CouplerState& s, const RunReport& report) {
     k["estimated_dem_seconds_saved"] = dem_saved;
     k["steady_gas"] = scene_.run.skip.steady_gas;
     k["fluid_steps_held"] = s.skipped.fluid_steps_held;
+    k["quiet_coupling_steps"] = s.quiet_steps;
     k["particle_forces_kept"] = s.skipped.forces_kept;
     k["last_gas_change"] = s.hold.change;
   }

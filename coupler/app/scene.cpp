@@ -429,6 +429,11 @@ Scene read(SceneReader& r) {
                                  "largest at a particle"});
   skip.gas_max_hold = r.number({"run.skip.gas_max_hold", 0.05, 0.0, 1e6, true, "s",
                                 "longest hold of the gas before one step is solved again to check it"});
+  skip.quiet_steps = r.boolean({"run.skip.quiet_steps", true,
+                                "with run.skip.sleep and run.skip.steady_gas: a coupling step in which nothing can "
+                                "change (every particle asleep, the gas held and still holding) sends the services "
+                                "no message; they are advanced over such steps at once before the next step that "
+                                "needs them. The results are the same bits either way"});
   skip.wake_force = r.number({"run.skip.wake_force", 0.01, 0.0, 1e3, false, "",
                               "a sleeping particle wakes, with those it touches, when its gas force moves by this fraction of its weight or its contact force by this fraction of its load"});
 
@@ -459,7 +464,7 @@ Scene read(SceneReader& r) {
 
 const std::vector<std::string>& result_free_keys() {
   static const std::vector<std::string> keys{"dem.threads", "fluid.threads", "run.checkpoint_interval",
-                                             "run.step_timeout", "run.connect_timeout"};
+                                             "run.step_timeout", "run.connect_timeout", "run.skip.quiet_steps"};
   return keys;
 }
 
@@ -474,13 +479,24 @@ const std::vector<std::string>& resume_free_keys() {
 
 namespace {
 
-// The hex digest of the scene `doc` without `keys` (section.key).
+// The hex digest of the scene `doc` without `keys` (section.key, or section.group.key: a
+// group left empty goes too, its section stays).
 std::string hash_without(const YAML::Node& doc, const std::vector<std::string>& keys) {
   YAML::Node fixed = YAML::Clone(doc);
   for (const std::string& key : keys) {
     const auto dot = key.find('.');
     YAML::Node section = fixed[key.substr(0, dot)];
-    if (section.IsMap()) section.remove(key.substr(dot + 1));
+    if (!section.IsMap()) continue;
+    const std::string rest = key.substr(dot + 1);
+    const auto inner = rest.find('.');
+    if (inner == std::string::npos) {
+      section.remove(rest);
+      continue;
+    }
+    YAML::Node group = section[rest.substr(0, inner)];
+    if (!group.IsMap()) continue;
+    group.remove(rest.substr(inner + 1));
+    if (group.size() == 0) section.remove(rest.substr(0, inner));
   }
   YAML::Emitter out;
   out << fixed;

@@ -147,6 +147,7 @@ struct Scene {
       bool steady_gas = false;      ///< hold the gas while it and the bed are steady (gas_hold.hpp)
       double gas_tolerance = 1e-5;  ///< relative change per step below which the gas is steady [-]
       double gas_max_hold = 0.05;   ///< longest hold before one step is solved again [s]
+      bool quiet_steps = true;      ///< no messages in a step in which nothing can change
     } skip;
   } run;
 

@@ -11,6 +11,41 @@ class GasScheme : public CouplingScheme {
   explicit GasScheme(const SchemeParts& p)
       : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase), hold_(p.hold) {}
 
+  /// A step in which nothing can change (run.skip.quiet_steps): the DEM's last answer had
+  /// nothing move (every particle asleep, none woken by a changed force, since none is sent
+  /// while the gas is held and nothing moved), the gas was held and may stay held over this
+  /// step. Each service would answer what it answered last, so it is not asked: the step
+  /// is counted as a held one, and the services are advanced over it later (catch_up). The
+  /// bits of every result are those of the steps taken one by one.
+  bool quiet_step(Tick next, CouplerState& s) {
+    if (!hold_.quiet_steps || !s.gas.held || !s.particles.unchanged() || !s.particles.newly_removed.empty() ||
+        !may_hold(hold_, s, next))
+      return false;
+    interphase_.map_porosity(s);  // nothing moved: a mapping not redone, as in a held step
+    s.skipped.forces_kept += s.particles.position.size();  // as held_forces counts them
+    note_held(s);
+    if (s.behind_from < 0) s.behind_from = s.tick;
+    ++s.quiet_steps;
+    return true;
+  }
+
+ public:
+  void catch_up(bool with_angular_velocity, CouplerState& s) override {
+    if (s.behind_from < 0) return;
+    const Tick from = s.behind_from;
+    s.behind_from = -1;
+    fluid_.hold(from, s.tick);
+    dem_.advance(from, s.tick, with_angular_velocity);
+    fluid_.await_fields(s.tick, s.gas);
+    dem_.await_state(s.tick, s.particles);
+    if (s.particles.partial && !s.particles.changed.empty())  // not what the quiet steps assumed
+      throw RunError("dem_service: particles moved in the coupling steps from t = " +
+                     std::to_string(static_cast<double>(from) * hold_.tick_seconds) + " s to " +
+                     std::to_string(static_cast<double>(s.tick) * hold_.tick_seconds) +
+                     " s, in which every particle was asleep and no force changed");
+  }
+
+ protected:
   /// The gas half of a step from s.tick to `next`, up to sending the fluid its Advance:
   /// held steady (app/gas_hold.hpp) or solved. True when held.
   bool start_gas(Tick next, CouplerState& s) {
@@ -49,6 +84,8 @@ class Serial final : public GasScheme {
  public:
   explicit Serial(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
+    if (!with_angular_velocity && quiet_step(next, s)) return;  // a full answer is asked for
+    catch_up(false, s);
     const bool held = start_gas(next, s);
     if (!held) finish_gas(held, next, s);
     dem_.send_forces(s.tick, particle_forces(held, /*exact=*/true, s));
@@ -64,6 +101,8 @@ class Parallel final : public GasScheme {
  public:
   explicit Parallel(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
+    if (!with_angular_velocity && quiet_step(next, s)) return;  // a full answer is asked for
+    catch_up(false, s);
     const bool held = start_gas(next, s);
     dem_.send_forces(s.tick, particle_forces(held, /*exact=*/false, s));
     dem_.advance(s.tick, next, with_angular_velocity);

@@ -32,6 +32,11 @@ class CouplingScheme {
   /// One coupling step from state.tick to `next`; `with_angular_velocity` asks the DEM for
   /// the spins in its answer.
   virtual void step(Tick next, bool with_angular_velocity, CouplerState& state) = 0;
+  /// Brings the services to state.tick when quiet steps (run.skip.quiet_steps) left them
+  /// behind: one Advance (the fluid's a hold) over those steps, and their answers. A step
+  /// catches up by itself when it needs them; the run calls this before a checkpoint and at
+  /// its end.
+  virtual void catch_up(bool /*with_angular_velocity*/, CouplerState& /*state*/) {}
 };
 
 using SchemeFactory = std::unique_ptr<CouplingScheme> (*)(const SchemeParts&);

@@ -126,6 +126,12 @@ struct CouplerState {
   CouplingStats stats;
   CouplerCosts costs;
   SkipCounts skipped;
+  /// Quiet steps (run.skip.quiet_steps): the services are at tick `behind_from` while the
+  /// coupler has taken quiet steps on to `tick` (-1: they are at `tick`). Never behind at a
+  /// checkpoint (caught up first), so not in its image; `quiet_steps` counts them over the
+  /// run (the checkpoint's text "quiet_steps").
+  Tick behind_from = -1;
+  std::size_t quiet_steps = 0;
   GasHoldState hold;
   IntervalState interval;
   FloorState floor;

@@ -61,12 +61,15 @@ class FakeFluid final : public FluidPeer {
   }
   void advance(Tick from, Tick until) override {
     log_.push_back("fluid.advance@" + std::to_string(from) + "-" + std::to_string(until));
+    holding_ = false;
   }
   void hold(Tick from, Tick until) override {
     log_.push_back("fluid.hold@" + std::to_string(from) + "-" + std::to_string(until));
+    holding_ = true;
   }
   void await_fields(Tick tick, GasState& into) override {
     log_.push_back("fluid.await@" + std::to_string(tick));
+    into.held = holding_;  // as fluid_service answers a hold: Fields {held: true}
     for (Vec3& u : into.velocity) u = {0.0, steady ? 1.0 : 0.1 * static_cast<double>(tick), 0.0};
     if (drift_layer < 0) return;
     for (std::size_t c = 0; c < into.velocity.size(); ++c)
@@ -79,6 +82,7 @@ class FakeFluid final : public FluidPeer {
 
  private:
   Calls& log_;
+  bool holding_ = false;
 };
 
 struct Rig {
@@ -185,6 +189,50 @@ TEST(Schemes, TheGasIsHeldWhileItAndTheBedAreSteadyAndSolvedAgainAfterTheLongest
                                                      "solve", "hold", "hold", "hold"}))
         << name;
     EXPECT_EQ(r.state.skipped.fluid_steps_held, 6u) << name;
+  }
+}
+
+TEST(Schemes, QuietStepsSendNoMessageAndTheServicesCatchUpInOneAdvance) {
+  // The sleeping bed and steady gas of the test above, with quiet steps: once a held step
+  // has had nothing move (the third), the next held steps send nothing; the step that must
+  // solve the gas again (max_hold) first brings both services over them with one hold and
+  // one Advance, and so does catch_up at the end. The gas is held and solved at the same
+  // steps as without quiet steps, and the forces are the same bits.
+  for (const char* name : {"serial", "parallel"}) {
+    Rig r;
+    r.dem.asleep = true;
+    r.fluid.steady = true;
+    SchemeParts parts{r.dem, &r.fluid, &r.interphase, {}};
+    parts.hold = {true, 1e-5, 30, 1e-4, r.grid, {}, true};
+    const auto scheme = make_scheme(name, parts);
+    std::vector<Calls> logs;
+    for (Tick t = 0; t < 90; t += 10) {
+      r.log.clear();
+      scheme->step(t + 10, false, r.state);
+      r.state.tick = t + 10;
+      logs.push_back(r.log);
+    }
+    for (const int k : {3, 4, 7, 8}) EXPECT_TRUE(logs[static_cast<std::size_t>(k)].empty()) << name << " step " << k;
+    for (const int k : {2, 6})
+      EXPECT_NE(std::find(logs[static_cast<std::size_t>(k)].begin(), logs[static_cast<std::size_t>(k)].end(),
+                          "fluid.hold@" + std::to_string(10 * k) + "-" + std::to_string(10 * k + 10)),
+                logs[static_cast<std::size_t>(k)].end())
+          << name << " step " << k;
+    ASSERT_GE(logs[5].size(), 4u) << name;
+    EXPECT_EQ(Calls(logs[5].begin(), logs[5].begin() + 4),
+              (Calls{"fluid.hold@30-50", "dem.advance@30-50", "fluid.await@50", "dem.await@50"}))
+        << name;
+    EXPECT_NE(std::find(logs[5].begin(), logs[5].end(), "fluid.advance@50-60"), logs[5].end()) << name;
+    EXPECT_EQ(r.state.skipped.fluid_steps_held, 6u) << name;
+    EXPECT_EQ(r.state.quiet_steps, 4u) << name;
+    EXPECT_EQ(r.state.behind_from, 70) << name;
+    r.log.clear();
+    scheme->catch_up(true, r.state);
+    EXPECT_EQ(r.log, (Calls{"fluid.hold@70-90", "dem.advance@70-90+spin", "fluid.await@90", "dem.await@90"})) << name;
+    EXPECT_EQ(r.state.behind_from, -1) << name;
+    r.log.clear();
+    scheme->catch_up(true, r.state);  // nothing left behind: nothing sent
+    EXPECT_TRUE(r.log.empty()) << name;
   }
 }
 

@@ -180,6 +180,31 @@ std::string case_name(const testing::TestParamInfo<Case>& i) { return i.param.na
 INSTANTIATE_TEST_SUITE_P(Beds, Resume, testing::ValuesIn(kCases), case_name);
 INSTANTIATE_TEST_SUITE_P(Beds, Interrupt, testing::Values(kCases[0], kCases[1]), case_name);
 
+// Quiet steps (run.skip.quiet_steps, on by default): the sleeping bed of the "asleep" case,
+// whose held steps with nothing moving send the services no message, against the same run
+// with a message every step. The same bits in run.h5, bed.h5 and summary.json (compare_runs
+// leaves out the count of quiet steps, as it does the message traffic), with checkpoints
+// every 0.05 s, before each of which the services catch up; far fewer messages.
+TEST(QuietSteps, ASleepingBedUnderAHeldGasGivesTheBitsOfAMessageEveryStep) {
+  const Case& c = kCases[1];
+  const std::string quiet = fresh_dir("quiet_on"), loud = fresh_dir("quiet_off");
+  const Finished q = run_command(run_script() + " " + bed_args(c) + " --out " + quiet + " --threads 1", 300);
+  ASSERT_EQ(q.status, 0) << q.output;
+  const Finished l =
+      run_command(run_script() + " " + bed_args(c) + " --set run.skip.quiet_steps=false --out " + loud + " --threads 1", 300);
+  ASSERT_EQ(l.status, 0) << l.output;
+  EXPECT_EQ(compare(quiet, loud), "");
+  const std::string sq = read_file(quiet + "/summary.json"), sl = read_file(loud + "/summary.json");
+  const double steps = json_number(sq, "coupling_steps"), held = json_number(sq, "fluid_steps_held", "skipped");
+  const double quiet_steps = json_number(sq, "quiet_coupling_steps", "skipped");
+  RecordProperty("quiet_steps", std::to_string(quiet_steps));
+  EXPECT_GT(quiet_steps, 0.25 * steps) << sq;  // the bed sleeps from about 0.1 s of its 0.6 s
+  EXPECT_LE(quiet_steps, held) << sq;          // every quiet step is a held one
+  EXPECT_EQ(json_number(sl, "quiet_coupling_steps", "skipped"), 0.0) << sl;
+  EXPECT_LT(json_number(sq, "messages_sent", "messaging"), json_number(sl, "messages_sent", "messaging") - 2.0 * quiet_steps)
+      << sq;  // each quiet step saves the fluid's and the DEM's request (at least)
+}
+
 TEST(Resume, CtrlCStopsTheRunWithACheckpointNotAtOnce) {
   // Ctrl-C reaches scripts/run and the coupler together (one process group): the coupler
   // must count it once and stop after its step with a checkpoint.
