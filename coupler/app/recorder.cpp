@@ -177,11 +177,15 @@ void Recorder::record(CouplerState& s, std::span<const Vec3> fluid_force) {
     run_->append("bed_pressure_gradient", g);
     const double drop = coupling::domain_pressure_drop(grid_, s.gas.pressure);
     run_->append("bed_pressure_drop", drop);
-    const double eps = coupling::slab_porosity(grid_, p.position, s.volume,
-                                               scene_.measure.probe_low, scene_.measure.probe_high);
+    // Nothing moved since the last row (a sleeping bed): the particles' figures are the
+    // last row's, to the bit, without a pass over them.
+    const bool same = p.unchanged() && p.newly_removed.empty() && !s.series.porosity.empty();
+    const double eps = same ? s.series.porosity.back()
+                            : coupling::slab_porosity(grid_, p.position, s.volume, scene_.measure.probe_low,
+                                                      scene_.measure.probe_high);
     run_->append("bed_porosity", eps);
     s.series.porosity.push_back(eps);
-    s.series.rms_speed.push_back(rms_speed(s));
+    s.series.rms_speed.push_back(same ? s.series.rms_speed.back() : rms_speed(s));
     s.series.pressure_gradient.push_back(g);
     s.series.pressure_drop.push_back(drop);
     s.series.time.push_back(time_.seconds(s.tick));
