@@ -149,12 +149,12 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
       into.position[i] = x[k];
       into.velocity[i] = v[k];
     }
-    return;
+  } else {
+    if (with_radii) plumbing::read_scalars(s.radius(), n, "State.radius from " + who, into.radius);
+    plumbing::read_vec3(s.position(), n, "State.position from " + who, into.position);
+    plumbing::read_vec3(s.velocity(), n, "State.velocity from " + who, into.velocity);
   }
-  if (with_radii) plumbing::read_scalars(s.radius(), n, "State.radius from " + who, into.radius);
-  plumbing::read_vec3(s.position(), n, "State.position from " + who, into.position);
-  plumbing::read_vec3(s.velocity(), n, "State.velocity from " + who, into.velocity);
-  if (s.angular_velocity_size() > 0)
+  if (s.angular_velocity_size() > 0)  // every particle's, in a partial answer too
     plumbing::read_vec3(s.angular_velocity(), n, "State.angular_velocity from " + who,
                         into.angular_velocity);
 }

@@ -12,13 +12,16 @@ class GasScheme : public CouplingScheme {
       : dem_(p.dem), fluid_(*p.fluid), interphase_(*p.interphase), hold_(p.hold) {}
 
   /// A step in which nothing can change (run.skip.quiet_steps): the DEM's last answer had
-  /// nothing move (every particle asleep, none woken by a changed force, since none is sent
-  /// while the gas is held and nothing moved), the gas was held and may stay held over this
-  /// step. Each service would answer what it answered last, so it is not asked: the step
+  /// nothing move and every particle asleep (none can wake: no force changes while the gas
+  /// is held and nothing moved), the gas was held and may stay held over this step. Each service would answer what it answered last, so it is not asked: the step
   /// is counted as a held one, and the services are advanced over it later (catch_up). The
   /// bits of every result are those of the steps taken one by one.
   bool quiet_step(Tick next, CouplerState& s) {
-    if (!hold_.quiet_steps || !s.gas.held || !s.particles.unchanged() || !s.particles.newly_removed.empty() ||
+    const DemState& p = s.particles;
+    const auto present = static_cast<long long>(p.position.size()) - p.removed_total;
+    // Every particle asleep: the DEM skips its steps whole, so nothing can move in them (an
+    // awake particle at rest over one interval might not stay so).
+    if (!hold_.quiet_steps || !s.gas.held || !p.unchanged() || !p.newly_removed.empty() || p.sleep.asleep != present ||
         !may_hold(hold_, s, next))
       return false;
     interphase_.map_porosity(s);  // nothing moved: a mapping not redone, as in a held step
@@ -84,7 +87,7 @@ class Serial final : public GasScheme {
  public:
   explicit Serial(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
-    if (!with_angular_velocity && quiet_step(next, s)) return;  // a full answer is asked for
+    if (quiet_step(next, s)) return;  // the spins, if asked for, are the last answer's
     catch_up(false, s);
     const bool held = start_gas(next, s);
     if (!held) finish_gas(held, next, s);
@@ -101,7 +104,7 @@ class Parallel final : public GasScheme {
  public:
   explicit Parallel(const SchemeParts& p) : GasScheme(p) {}
   void step(Tick next, bool with_angular_velocity, CouplerState& s) override {
-    if (!with_angular_velocity && quiet_step(next, s)) return;  // a full answer is asked for
+    if (quiet_step(next, s)) return;  // the spins, if asked for, are the last answer's
     catch_up(false, s);
     const bool held = start_gas(next, s);
     dem_.send_forces(s.tick, particle_forces(held, /*exact=*/false, s));

@@ -38,12 +38,14 @@ class FakeDem final : public DemPeer {
   }
   void await_state(Tick tick, DemState& into) override {
     log_.push_back("dem.await@" + std::to_string(tick));
-    if (asleep) {  // a sleeping bed: a partial answer in which nothing moved
+    if (asleep) {  // a sleeping bed: a partial answer in which nothing moved, all asleep
       into.partial = true;
       into.changed.clear();
+      into.sleep.asleep = static_cast<long long>(into.position.size()) - (one_awake ? 1 : 0);
     }
   }
   bool asleep = false;
+  bool one_awake = false;  ///< asleep but for one particle, which stays where it is
   std::vector<Vec3> force;
   std::vector<double> beta;
 
@@ -233,6 +235,15 @@ TEST(Schemes, QuietStepsSendNoMessageAndTheServicesCatchUpInOneAdvance) {
     r.log.clear();
     scheme->catch_up(true, r.state);  // nothing left behind: nothing sent
     EXPECT_TRUE(r.log.empty()) << name;
+    // One particle awake, though it did not move: it might, so every step is taken.
+    Rig a;
+    a.dem.asleep = a.dem.one_awake = true;
+    a.fluid.steady = true;
+    SchemeParts awake{a.dem, &a.fluid, &a.interphase, {}};
+    awake.hold = parts.hold;
+    steps_to(*make_scheme(name, awake), a.state, 90);
+    EXPECT_EQ(a.state.quiet_steps, 0u) << name;
+    EXPECT_EQ(a.state.skipped.fluid_steps_held, 6u) << name;
   }
 }
 
