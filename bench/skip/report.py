@@ -6,7 +6,7 @@ usage: bench/skip/report.py OUT_DIR
 For each velocity: the wall time with skipping off and on, their ratio, the mean bed
 pressure gradient of each (second half of the run) and its relative change, against the
 standard error of the mean of the run without skipping; the fraction of particle-steps
-slept and the fluid steps held. For the ramp of the inflow: the lift-off velocity of each,
+slept, the fluid steps held and the quiet steps (no message; '-' from a build before them). For the ramp of the inflow: the lift-off velocity of each,
 the inflow at which the gradient first reaches the bed weight (1 - eps0)(rho_s - rho_g) g
 (eps0 the packed porosity), interpolated between coupling steps.
 """
@@ -47,8 +47,8 @@ def main():
         return 2
     out = sys.argv[1]
     print("| v0 [m/s] | wall off [s] | wall on [s] | off / on | dpdy off [Pa/m] | dpdy on [Pa/m] "
-          "| change | SEM off | slept | fluid steps held |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| change | SEM off | slept | fluid steps held | quiet steps |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for off_dir in sorted(glob.glob(os.path.join(out, "v*_off"))):
         v = os.path.basename(off_dir)[1:-4]
         on_dir = off_dir[:-4] + "_on"
@@ -59,7 +59,8 @@ def main():
         print(f"| {v} | {a['wall_seconds']:.1f} | {b['wall_seconds']:.1f} | "
               f"{a['wall_seconds'] / b['wall_seconds']:.1f} | {a['dpdy_mean']:.2f} | {b['dpdy_mean']:.2f} | "
               f"{100 * change:+.4f}% | {100 * a['dpdy_sem'] / a['dpdy_mean']:.4f}% | "
-              f"{100 * b['skipped']['slept_fraction']:.1f}% | {b['skipped']['fluid_steps_held']} |")
+              f"{100 * b['skipped']['slept_fraction']:.1f}% | {b['skipped']['fluid_steps_held']} | "
+              f"{b['skipped'].get('quiet_coupling_steps', '-')} |")
     ramp = [os.path.join(out, n) for n in ("ramp_off", "ramp_on")]
     if all(os.path.exists(os.path.join(d, "summary.json")) for d in ramp):
         (u_off, w), (u_on, _) = lift_off(ramp[0]), lift_off(ramp[1])
