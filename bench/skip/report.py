@@ -6,9 +6,10 @@ usage: bench/skip/report.py OUT_DIR
 For each velocity: the wall time with skipping off and on, their ratio, the mean bed
 pressure gradient of each (second half of the run) and its relative change, against the
 standard error of the mean of the run without skipping; the fraction of particle-steps
-slept, the fluid steps held and the quiet steps (no message; '-' from a build before them). For the ramp of the inflow: the lift-off velocity of each,
-the inflow at which the gradient first reaches the bed weight (1 - eps0)(rho_s - rho_g) g
-(eps0 the packed porosity), interpolated between coupling steps.
+slept, the fluid steps held and the quiet steps (no message; '-' from a build before
+them). For the ramp of the inflow: the lift-off velocity of each, the inflow at which the
+gradient first reaches the bed weight (1 - eps0)(rho_s - rho_g) g (eps0 the packed
+porosity), interpolated between coupling steps.
 """
 import glob
 import json
