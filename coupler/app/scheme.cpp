@@ -1,5 +1,7 @@
 #include "app/scheme.hpp"
 
+#include <chrono>
+
 #include "core/error.hpp"
 
 namespace cgc::coupler {
@@ -17,6 +19,11 @@ class GasScheme : public CouplingScheme {
   /// is counted as a held one, and the services are advanced over it later (catch_up). The
   /// bits of every result are those of the steps taken one by one.
   bool quiet_step(Tick next, CouplerState& s) {
+    // The services wait for the coupler's next message at most run.step_timeout + 10 s:
+    // after a second of quiet steps they are brought up before another.
+    constexpr double kLongestQuiet = 1.0;  // [s] of wall time
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    if (s.behind_from >= 0 && now - s.behind_since > kLongestQuiet) return false;
     const DemState& p = s.particles;
     const auto present = static_cast<long long>(p.position.size()) - p.removed_total;
     // Every particle asleep: the DEM skips its steps whole, so nothing can move in them (an
@@ -27,7 +34,10 @@ class GasScheme : public CouplingScheme {
     interphase_.map_porosity(s);  // nothing moved: a mapping not redone, as in a held step
     s.skipped.forces_kept += s.particles.position.size();  // as held_forces counts them
     note_held(s);
-    if (s.behind_from < 0) s.behind_from = s.tick;
+    if (s.behind_from < 0) {
+      s.behind_from = s.tick;
+      s.behind_since = now;
+    }
     ++s.quiet_steps;
     return true;
   }

@@ -131,6 +131,7 @@ struct CouplerState {
   /// checkpoint (caught up first), so not in its image; `quiet_steps` counts them over the
   /// run (the checkpoint's text "quiet_steps").
   Tick behind_from = -1;
+  double behind_since = 0.0;  ///< when they fell behind [s, a monotonic clock]
   std::size_t quiet_steps = 0;
   GasHoldState hold;
   IntervalState interval;
