@@ -15,9 +15,10 @@ class GasScheme : public CouplingScheme {
 
   /// A step in which nothing can change (run.skip.quiet_steps): the DEM's last answer had
   /// nothing move and every particle asleep (none can wake: no force changes while the gas
-  /// is held and nothing moved), the gas was held and may stay held over this step. Each service would answer what it answered last, so it is not asked: the step
-  /// is counted as a held one, and the services are advanced over it later (catch_up). The
-  /// bits of every result are those of the steps taken one by one.
+  /// is held and nothing moved), the gas was held and may stay held over this step. Each
+  /// service would answer what it answered last, so it is not asked: the step is counted
+  /// as a held one, and the services are advanced over it later (catch_up). The bits of
+  /// every result are those of the steps taken one by one.
   bool quiet_step(Tick next, CouplerState& s) {
     // The services wait for the coupler's next message at most run.step_timeout + 10 s:
     // after a second of quiet steps they are brought up before another.
