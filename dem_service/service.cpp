@@ -115,21 +115,14 @@ void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_
   // nothing when the bed slept throughout, a few rattlers when it almost did.
   const bool same = solver_->revision() == sent_revision_;
   const bool sleeping = solver_->params().sleep.enabled && solver_->sleep_stats().asleep > 0;
-  // The spins, when asked for, go whole beside the changed particles (they are not kept to
-  // tell changes against): a run that may stop at any step (run.stop_when) asks every step.
-  if (may_be_partial && (same || sleeping) && take_changes(same)) {
-    sent_revision_ = solver_->revision();
+  const bool partial = may_be_partial && (same || sleeping) && take_changes(same);
+  sent_revision_ = solver_->revision();
+  if (partial) {
     st->set_partial(true);
     st->mutable_changed()->Add(changed_.begin(), changed_.end());
     answer.arrays.emplace_back(wire::State::kPositionFieldNumber, changed_position_);
     answer.arrays.emplace_back(wire::State::kVelocityFieldNumber, changed_velocity_);
-    if (with_angular_velocity)
-      add_streamed(answer, wire::State::kAngularVelocityFieldNumber, dem::Solver::ById::kAngularVelocity);
-    fill_bulk(*st);
-    return;
-  }
-  sent_revision_ = solver_->revision();
-  if (keeps_particles()) {  // the next partial answer is told against these
+  } else if (keeps_particles()) {  // the next partial answer is told against these
     position_ = solver_->positions();
     velocity_ = solver_->velocities();
     answer.arrays.emplace_back(wire::State::kPositionFieldNumber, position_);
@@ -138,10 +131,13 @@ void DemService::fill_state(plumbing::Reply& answer, bool with_radii, bool with_
     add_streamed(answer, wire::State::kPositionFieldNumber, dem::Solver::ById::kPosition);
     add_streamed(answer, wire::State::kVelocityFieldNumber, dem::Solver::ById::kVelocity);
   }
-  if (with_radii) {
+  if (with_radii && !partial) {
     radius_ = solver_->radii();
     answer.arrays.emplace_back(wire::State::kRadiusFieldNumber, radius_);
   }
+  // The spins, when asked for, go whole, beside the changed particles of a partial answer
+  // too (they are not kept to tell changes against): a run that may stop at any step
+  // (run.stop_when) asks every step.
   if (with_angular_velocity)
     add_streamed(answer, wire::State::kAngularVelocityFieldNumber, dem::Solver::ById::kAngularVelocity);
   fill_bulk(*st);

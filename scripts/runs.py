@@ -4,8 +4,8 @@ overrides (`coupler --check`), and a run directory that holds a finished run of 
 A run is kept when its summary.json says "ok" for the same result hash: the hash of the scene
 text after every override, less the keys that cannot change its results (thread counts,
 timeouts, the checkpoint interval, run.skip.quiet_steps: `coupler --check` prints it), so
-that a run made with other thread counts is kept too. A summary written before result hashes is matched by its scene hash
-(same_scene). Neither hash covers the contents of a particle file the scene reads."""
+that a run made with other thread counts is kept too. A summary written before result
+hashes is matched by its scene hash (same_scene). Neither hash covers the contents of a particle file the scene reads."""
 import json
 import os
 import subprocess

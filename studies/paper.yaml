@@ -13,9 +13,9 @@ name: paper
 set:
   run.duration: 2.0
   run.stop_when: {tolerance: 1.0e-2}
-# The fastest point of each bed, 0.55-0.85 m/s above its lift-off, slugs with gas jets of
-# 8-10 m/s that pass the gas's explicit bound at the paper's fixed 1 ms (the resolved 4 mm
-# bed at 1.8 m/s was refused at t = 1.27 s): there the coupling interval is automatic, 1 ms
+# The fastest point of each bed slugs hardest: the resolved and the kappa-scaled 4 mm beds
+# at 1.8 m/s, with gas jets of 8-10 m/s, passed the gas's explicit bound at the paper's
+# fixed 1 ms (refused at t = 1.27 and 1.46 s). There the coupling interval is automatic, 1 ms
 # at most, halved where the gas needs it (docs/STUDY.md). A variant's own interval wins.
 anchors:
   fast: &fast {coupling.interval: auto, coupling.max_interval: 1.0e-3}

@@ -165,20 +165,19 @@ Checkpoint read_checkpoint(const std::string& out_dir, const Scene& scene) {
   c.resume_hash = text("resume_hash");
   c.dem.format = text("dem_format");
   c.fluid.format = text("fluid_format");
-  if (const std::string wall = text("wall_seconds"); !wall.empty()) {
+  // A number of the text attributes, absent in a checkpoint of an older coupler (-1 then).
+  auto non_negative = [&](const std::string& key, const std::string& what) {
+    const std::string value = text(key);
+    if (value.empty()) return -1.0;
     char* end = nullptr;
-    const double w = std::strtod(wall.c_str(), &end);
-    if (end != wall.c_str() + wall.size() || !(w >= 0.0))
-      throw InputError("--resume", path + " holds an impossible wall time '" + wall + "' (damaged)");
-    c.wall_seconds = w;
-  }
-  if (const std::string quiet = text("quiet_steps"); !quiet.empty()) {
-    char* end = nullptr;
-    const unsigned long long q = std::strtoull(quiet.c_str(), &end, 10);
-    if (end != quiet.c_str() + quiet.size() || quiet[0] == '-')
-      throw InputError("--resume", path + " holds an impossible count of quiet steps '" + quiet + "' (damaged)");
+    const double v = std::strtod(value.c_str(), &end);
+    if (end != value.c_str() + value.size() || !(v >= 0.0))
+      throw InputError("--resume", path + " holds an impossible " + what + " '" + value + "' (damaged)");
+    return v;
+  };
+  c.wall_seconds = non_negative("wall_seconds", "wall time");
+  if (const double q = non_negative("quiet_steps", "count of quiet steps"); q >= 0.0)
     c.quiet_steps = static_cast<std::size_t>(q);
-  }
   try {
     ByteReader head(f.images.at("run"), "the checkpoint's run image");
     head_image(head, c);

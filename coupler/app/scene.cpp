@@ -479,24 +479,23 @@ const std::vector<std::string>& resume_free_keys() {
 
 namespace {
 
-// The hex digest of the scene `doc` without `keys` (section.key, or section.group.key: a
-// group left empty goes too, its section stays).
+// The hex digest of the scene `doc` without `keys` (dotted paths: section.key,
+// section.group.key, ...). A group the removal leaves empty goes too; a section stays.
 std::string hash_without(const YAML::Node& doc, const std::vector<std::string>& keys) {
   YAML::Node fixed = YAML::Clone(doc);
   for (const std::string& key : keys) {
-    const auto dot = key.find('.');
-    YAML::Node section = fixed[key.substr(0, dot)];
-    if (!section.IsMap()) continue;
-    const std::string rest = key.substr(dot + 1);
-    const auto inner = rest.find('.');
-    if (inner == std::string::npos) {
-      section.remove(rest);
-      continue;
+    std::vector<std::string> parts;
+    for (std::size_t from = 0;;) {
+      const auto dot = key.find('.', from);
+      parts.push_back(key.substr(from, dot - from));
+      if (dot == std::string::npos) break;
+      from = dot + 1;
     }
-    YAML::Node group = section[rest.substr(0, inner)];
-    if (!group.IsMap()) continue;
-    group.remove(rest.substr(inner + 1));
-    if (group.size() == 0) section.remove(rest.substr(0, inner));
+    std::vector<YAML::Node> path{fixed};  // the maps from the document down to the key's
+    for (std::size_t k = 0; k + 1 < parts.size() && path.back().IsMap(); ++k) path.push_back(path.back()[parts[k]]);
+    if (path.size() != parts.size() || !path.back().IsMap()) continue;
+    path.back().remove(parts.back());
+    for (std::size_t k = path.size() - 1; k >= 2 && path[k].size() == 0; --k) path[k - 1].remove(parts[k - 1]);
   }
   YAML::Emitter out;
   out << fixed;

@@ -20,20 +20,21 @@ class GasScheme : public CouplingScheme {
   /// as a held one, and the services are advanced over it later (catch_up). The bits of
   /// every result are those of the steps taken one by one.
   bool quiet_step(Tick next, CouplerState& s) {
-    // The services wait for the coupler's next message at most run.step_timeout + 10 s:
-    // after a second of quiet steps they are brought up before another.
-    constexpr double kLongestQuiet = 1.0;  // [s] of wall time
-    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    if (s.behind_from >= 0 && now - s.behind_since > kLongestQuiet) return false;
+    if (!hold_.quiet_steps || !s.gas.held) return false;
     const DemState& p = s.particles;
     const auto present = static_cast<long long>(p.position.size()) - p.removed_total;
     // Every particle asleep: the DEM skips its steps whole, so nothing can move in them (an
     // awake particle at rest over one interval might not stay so).
-    if (!hold_.quiet_steps || !s.gas.held || !p.unchanged() || !p.newly_removed.empty() || p.sleep.asleep != present ||
-        !may_hold(hold_, s, next))
-      return false;
-    interphase_.map_porosity(s);  // nothing moved: a mapping not redone, as in a held step
-    s.skipped.forces_kept += s.particles.position.size();  // as held_forces counts them
+    if (!p.unchanged() || !p.newly_removed.empty() || p.sleep.asleep != present) return false;
+    // The services wait for the coupler's next message at most run.step_timeout + 10 s:
+    // after a second of quiet steps they are brought up before another.
+    constexpr double kLongestQuiet = 1.0;  // [s] of wall time
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    if ((s.behind_from >= 0 && now - s.behind_since > kLongestQuiet) || !may_hold(hold_, s, next)) return false;
+    // A held step's own bookkeeping, which finds nothing to do: no mapping (nothing moved)
+    // and no force to send (every one kept), each counted as skipped.
+    interphase_.map_porosity(s);
+    interphase_.held_forces(s);
     note_held(s);
     if (s.behind_from < 0) {
       s.behind_from = s.tick;

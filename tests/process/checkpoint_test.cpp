@@ -49,8 +49,9 @@ struct Case {
 const Case kCases[] = {
     {"poured", " --set run.duration=0.6 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05",
      "checkpoint at t = 0.3"},
-    {"asleep",
-     " --set run.duration=0.6 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05"
+    {"asleep",  // 2.4 s: with quiet steps the sleeping bed runs so fast that a shorter run
+                // could end before the kill or the interrupt lands
+     " --set run.duration=2.4 --set run.checkpoint_interval=0.05 --set output.frame_interval=0.05"
      " --set run.skip.sleep=true --set run.skip.steady_gas=true --set run.skip.sleep_speed=0.02"
      " --set run.skip.sleep_force=0.3 --set run.skip.gas_tolerance=1e-2 --set gas.inflow_velocity=0.2"
      " --set run.skip.sleep_batch=0",
