@@ -10,6 +10,9 @@
 # looser lattice fill of the settle scenes before, docs/RESULTS.md). The whole study takes days on 2 cores: the resolved
 # 2 mm bed costs about 12 s per coupling step while awake (docs/STUDY.md, "Table 3 to s = 6").
 name: paper
+# The records of its finished points, kept in the tree: the study takes days on 2 cores and
+# goes on over sessions on fresh machines (scripts/study: records).
+records: studies/records/paper
 set:
   run.duration: 2.0
   run.stop_when: {tolerance: 1.0e-2}

@@ -2,8 +2,9 @@
 """scripts/study through the real processes on a tiny bed (tests/process/tiny_bed.yaml):
 study file errors exit 2 naming the entry before anything runs; a study stopped by Ctrl-C
 keeps its finished points and goes on without rerunning them; study.csv holds the runs'
-own summary.json numbers, and every plot is written; a point stopped and resumed costs its
-processes together. BUILD_DIR names the build."""
+own summary.json numbers, and every plot is written; another output directory takes every
+point from the records the first kept, and tabulates the same; a point stopped and resumed
+costs its processes together. BUILD_DIR names the build."""
 import csv
 import json
 import os
@@ -95,9 +96,10 @@ class RefusedPoints(unittest.TestCase):
 
 
 class TinyStudy(unittest.TestCase):
-    def test_it_stops_on_ctrl_c_goes_on_and_tabulates_the_runs(self):
+    def test_it_stops_on_ctrl_c_goes_on_tabulates_the_runs_and_keeps_their_records(self):
         with tempfile.TemporaryDirectory() as d:
-            path, out = write(d, TINY), os.path.join(d, "out")
+            records = os.path.join(d, "records")
+            path, out = write(d, TINY + f"records: {records}\n"), os.path.join(d, "out")
             # Ctrl-C once the first point has finished: the finished one is kept.
             proc = subprocess.Popen([STUDY, path, "--out", out, "--no-plots"], stdout=subprocess.PIPE,
                                     stderr=subprocess.STDOUT, text=True)
@@ -152,6 +154,22 @@ class TinyStudy(unittest.TestCase):
                 self.assertIn("Cheapest on bed b6: within 2% below lift-off:", f.read())
             for name in ("study.md", "bed_b6.png", "cross_section_b6.png", "time_vs_error.png", "speedup_vs_s.png"):
                 self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
+
+            # Another output directory (another machine, a fresh checkout): every point comes
+            # from its record, nothing runs, and the table is the same but for where it came from.
+            other = os.path.join(d, "other")
+            p = subprocess.run([STUDY, path, "--out", other, "--no-plots"], capture_output=True, text=True,
+                               timeout=120)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+            self.assertEqual(p.stdout.count(": kept the record "), 4, p.stdout)
+            self.assertEqual(sorted(os.listdir(other)), ["study.csv", "study.md"])
+            with open(os.path.join(other, "study.csv")) as f:
+                again = list(csv.DictReader(f))
+            self.assertEqual(len(again), 4)
+            for a, b in zip(rows, again):
+                self.assertTrue(b["run"].startswith(records), b["run"])
+                self.assertLess(os.path.getsize(b["run"]), 100_000, b["run"])
+                self.assertEqual({k: v for k, v in a.items() if k != "run"}, {k: v for k, v in b.items() if k != "run"})
 
 
 def load_study():
