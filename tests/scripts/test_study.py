@@ -219,6 +219,19 @@ class VelocityOverrides(unittest.TestCase):
             self.assertIn(message, str(e.exception))
 
 
+class RunOrder(unittest.TestCase):
+    def test_the_cheapest_points_run_first_in_the_files_order_among_equals(self):
+        study = load_study()
+        def point(name, particles, duration, dt):
+            return {"name": name, "check": {"particles": str(particles), "run_duration": str(duration),
+                                            "dem_time_step_estimate": str(dt)}}
+        pending = [point("resolved 2 mm", 291914, 2.0, 1.0e-5), point("coarse a", 10374, 2.0, 4.0e-5),
+                   point("no step", 10, 1.0, 0), point("resolved 4 mm", 35640, 2.0, 2.0e-5),
+                   point("coarse b", 10374, 2.0, 4.0e-5), point("short", 10374, 0.5, 4.0e-5)]
+        self.assertEqual([p["name"] for p in study.run_order(pending)],
+                         ["short", "coarse a", "coarse b", "resolved 4 mm", "resolved 2 mm", "no step"])
+
+
 class Usage:
     def __init__(self, user, system):
         self.ru_utime, self.ru_stime = user, system
