@@ -52,7 +52,8 @@ void note_held(CouplerState& state);
 /// Before a solved step from state.tick: keeps the gas and porosity it starts from.
 void note_solving(const GasHoldRule& rule, CouplerState& state);
 
-/// After a solved step: the change it made (GasHoldState::change).
+/// After a solved step: the change it made (GasHoldState::change), looked at only when the
+/// DEM's last answer was partial (1 otherwise: no hold after a whole answer).
 void note_solved(const GasHoldRule& rule, CouplerState& state);
 
 }  // namespace cgc::coupler
