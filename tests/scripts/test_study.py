@@ -232,6 +232,19 @@ class RunOrder(unittest.TestCase):
                          ["short", "coarse a", "coarse b", "resolved 4 mm", "resolved 2 mm", "no step"])
 
 
+class Only(unittest.TestCase):
+    def test_only_keeps_the_named_beds_and_configurations_and_refuses_a_name_that_matches_nothing(self):
+        study = load_study()
+        points = [{"bed": b, "config": c} for b in ("4mm", "3mm") for c in ("reference", "constant_k")]
+        self.assertEqual(study.selected(points, []), points)
+        self.assertEqual([(p["bed"], p["config"]) for p in study.selected(points, ["4mm", "3mm/reference"])],
+                         [("4mm", "reference"), ("4mm", "constant_k"), ("3mm", "reference")])
+        for bad in ("2mm", "3mm/kappa_k"):
+            with self.assertRaises(study.StudyError) as e:
+                study.selected(points, [bad])
+            self.assertIn(f"--only {bad}", str(e.exception))
+
+
 class Usage:
     def __init__(self, user, system):
         self.ru_utime, self.ru_stime = user, system
