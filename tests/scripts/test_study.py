@@ -245,6 +245,27 @@ class Only(unittest.TestCase):
             self.assertIn(f"--only {bad}", str(e.exception))
 
 
+class NoReferenceYet(unittest.TestCase):
+    def test_a_bed_whose_reference_has_no_point_yet_splits_at_the_theorys_lift_off(self):
+        # 3 mm grains at porosity 0.39 in air, 6,000 Pa/m of bed weight: Ergun reaches the
+        # weight at about 0.8 m/s, so 0.2 and 0.4 m/s are fixed beds, measured within 1% of Ergun.
+        study = load_study()
+        from report import ergun
+        gas = {"density": 1.2, "viscosity": 1.8e-5}
+        rows = [{"bed": "b", "config": "reference", "velocity": v, "status": "not run"} for v in (0.2, 0.4)]
+        for v in (0.2, 0.4):
+            e = ergun(v, 0.003, 0.39, gas["density"], gas["viscosity"])
+            rows.append({"bed": "b", "config": "coarse", "velocity": v, "status": "ok", "dpdy_mean": 1.01 * e,
+                         "dpdy_std": 0.001 * e, "weight": 6000.0, "fine_diameter": 0.003,
+                         "initial_bed_porosity": 0.39, "gas": gas, "dev_ergun": 0.01, "wall_seconds": 1.0,
+                         "cpu_seconds": 1.0, "s_ratio": 2.0})
+        line = next(e for e in study.summaries(rows) if e["config"] == "coarse")
+        v_theory = study.m.ergun_lift_off(0.003, 0.39, gas["density"], gas["viscosity"], 6000.0)
+        self.assertGreater(v_theory, 0.5)
+        self.assertAlmostEqual(line["lift_off_theory"], v_theory)
+        self.assertAlmostEqual(line["fixed_dev_ergun"], 0.01)
+
+
 class Usage:
     def __init__(self, user, system):
         self.ru_utime, self.ru_stime = user, system
