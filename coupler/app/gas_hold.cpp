@@ -99,7 +99,9 @@ void note_solved(const GasHoldRule& rule, CouplerState& s) {
   // bed does not hold, and the pass over every particle was 10% of the coupler's instructions in a fluidised
   // bed's step (callgrind, the 6 mm bed at 1.6 m/s).
   // The first partial answer then waits one solved step for a change to hold on.
-  s.hold.change = s.particles.partial ? felt_change(coupling::Interpolator(rule.grid), s.particles, s.gas, s.hold) : 1.0;
+  s.hold.change = s.particles.partial
+                      ? felt_change(coupling::Interpolator(rule.grid), s.particles, s.gas, s.hold)
+                      : 1.0;
 }
 
 }  // namespace cgc::coupler
