@@ -96,9 +96,9 @@ void note_solving(const GasHoldRule& rule, CouplerState& s) {
 void note_solved(const GasHoldRule& rule, CouplerState& s) {
   if (!rule.enabled) return;
   // After a whole answer (the bed moving) the change is not looked at: the gas of a moving
-  // bed does not hold, and the pass over every particle was 10% of the coupler's instructions in a fluidised
-  // bed's step (callgrind, the 6 mm bed at 1.6 m/s).
-  // The first partial answer then waits one solved step for a change to hold on.
+  // bed does not hold, and the pass over every particle was 10% of the coupler's
+  // instructions in a fluidised bed's step (callgrind, the 6 mm bed at 1.6 m/s). The first
+  // partial answer then waits one solved step for a change to hold on.
   s.hold.change = s.particles.partial
                       ? felt_change(coupling::Interpolator(rule.grid), s.particles, s.gas, s.hold)
                       : 1.0;
