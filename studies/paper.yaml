@@ -38,7 +38,8 @@ beds:
   - name: 1.5mm
     scene: scenes/bed_cg_2mm.yaml
     set: {particles.file_fine_diameter: 0.0015}
-    velocities: [0.2, 0.4, 0.6, 0.8, {velocity: 1.0, set: *fast}]
+    # 0.8 m/s at the fixed 1 ms was refused too (t = 1.54 s, a 10 m/s jet; docs/STUDY.md).
+    velocities: [0.2, 0.4, 0.6, {velocity: 0.8, set: *fast}, {velocity: 1.0, set: *fast}]
   - name: 1mm
     scene: scenes/bed_cg_2mm.yaml
     set: {particles.file_fine_diameter: 0.001}
