@@ -16,8 +16,13 @@ ROOT = os.path.dirname(HERE)
 RUN = os.path.join(HERE, "run")
 
 
+def build_dir():
+    """The build the runs use: BUILD_DIR, else build/ of the tree."""
+    return os.environ.get("BUILD_DIR", os.path.join(ROOT, "build"))
+
+
 def coupler():
-    return os.path.join(os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")), "coupler", "coupler")
+    return os.path.join(build_dir(), "coupler", "coupler")
 
 
 def check(scene, sets):

@@ -163,8 +163,8 @@ TEST_P(Interrupt, AnInterruptedRunStopsWithACheckpointAndGoesOnFromIt) {
   EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
   const double stopped = json_number(summary, "sim_seconds");
   EXPECT_GT(stopped, 0.0);
-  const std::string sets = c.sets;  // before the run's end (its run.duration)
-  EXPECT_LT(stopped, std::atof(sets.c_str() + sets.find("run.duration=") + 13));
+  const std::string sets = c.sets, key = "run.duration=";  // before the run's end
+  EXPECT_LT(stopped, std::atof(sets.c_str() + sets.find(key) + key.size()));
   EXPECT_EQ(json_number(summary, "time", "checkpoint"), stopped) << summary;
   const Finished r = run_command(run_script() + " " + args + " --resume " + cut, 300);
   ASSERT_EQ(r.status, 0) << r.output;
