@@ -415,7 +415,7 @@ Scene read(SceneReader& r) {
   skip.sleep_force = r.number({"run.skip.sleep_force", 0.02, 0.0, 1e3, false, "",
                                "... and the net force on the particle below this fraction of its weight ..."});
   skip.sleep_time = r.number({"run.skip.sleep_time", 5e-3, 0.0, 1e6, false, "s",
-                              "... at every DEM step for this long; then it sleeps"});
+                              "... at every look (four in the shortest contact time) for this long; then it sleeps"});
   skip.sleep_batch = r.number({"run.skip.sleep_batch", 0.2, 0.0, 1.0, false, "",
                                "while none sleeps, the quiescent particles fall asleep only once they are at least "
                                "this fraction of all (0: any number): a few sleepers would put a moving bed on the "

@@ -42,8 +42,10 @@
 // pairs that may be held next. The held pairs (both particles asleep) of a sleeping
 // particle are summed once, when the held set changes (held_f), and no pass visits them.
 // While some sleep, with more than half of the particles live, step 3 walks every live row
-// as above; with fewer, the live particles' pair forces (pf, ptj) are summed per particle
-// in a second pass over them (pair_forces, sum_forces).
+// as above; with fewer, the live particles' pair forces (pf, ptj) are evaluated in batches
+// of live rows through the same kernel (pair_forces) and summed per particle in a second
+// pass over them (sum_forces). The watch of the particles that may fall asleep (finish)
+// looks every watch_every-th step, four times in the shortest contact time.
 #include "dem/solver.hpp"
 
 #include <omp.h>
@@ -204,6 +206,9 @@ struct SolverState {
   // Sleeping particles (Params::sleep), per slot; see the Sleep section below.
   Sleep sleep;
   std::uint32_t sleep_window = 0;      // steps a particle must stay quiescent
+  // Steps between two looks at each particle's motion (finish's watch): a fraction of the
+  // shortest contact time, so that no contact begins and ends unseen between two looks.
+  std::uint32_t watch_every = 1;
   Tick check_every = 1;                // steps between two looks for particles to put to sleep
   Tick since_check = 0;
   double speed2 = 0.0, accel2 = 0.0;   // squared limits: speed [m^2/s^2], net acceleration
@@ -218,7 +223,7 @@ struct SolverState {
   std::vector<std::uint8_t> wake;      // set by sum_forces: the force on it changed
   std::vector<std::uint32_t> marked;   // wake_marked()'s list of the marked sleepers
   std::vector<std::uint32_t> roused;   // wake_marked()'s list of those it woke
-  std::vector<std::uint32_t> quiet;    // consecutive quiescent steps, up to sleep_window
+  std::vector<std::uint32_t> quiet;    // quiescent steps in a row (watch_every per look), up to sleep_window
   std::vector<Vec3> fc_rest, ext_rest;  // contact and external force when it fell asleep [N]
   std::vector<double> load_limit2;     // (wake_force x its load, Sleep section)^2 [N^2]
   std::vector<Vec3> fw;                // wall force of the last step it was awake [N]
@@ -382,7 +387,7 @@ class EngineFor final : public LawEngine {
   void start() override {
     rebuild();
     // Forces at t = 0 for the first half kick; no spring increment (no step behind).
-    forces(0.0, false, sleep.enabled);
+    forces(0.0, false, sleep.enabled, false);
   }
 
   void advance(Tick steps) override {
@@ -392,7 +397,7 @@ class EngineFor final : public LawEngine {
       for (Tick k = 0; k < steps; ++k) {
         ++step_now;
         if (kick_drift() > trigger) rebuild();
-        forces(dt, true, false);
+        forces(dt, true, false, false);
       }
       return;
     }
@@ -409,15 +414,18 @@ class EngineFor final : public LawEngine {
       }
       if (n_asleep > 0 && live_dirty) build_live_list();
       if (kick_drift() > trigger) rebuild();
+      // The watch (finish) samples every watch_every-th step; the steps that look for
+      // particles to put to sleep are among them.
+      const bool watch = (since_check + 1) % watch_every == 0;
       if (n_asleep == 0 || 2 * live_list.size() > n) {
         // Most particles live: every row in one pass costs less than the live ones in two.
         // The pair forces are kept for the steps that look for particles to put to sleep
         // (after_step, fall_asleep), which read them and hold them; no other step reads a
         // stored force but a held pair's, which no pass overwrites.
-        forces(dt, true, since_check + 1 >= check_every);
+        forces(dt, true, since_check + 1 >= check_every, watch);
       } else {
         pair_forces(dt);
-        sum_forces(dt, true);
+        sum_forces(dt, true, watch);
       }
       after_step();
     }
@@ -433,11 +441,12 @@ class EngineFor final : public LawEngine {
 
   void rebuild();
   // The contact forces, walls and (kick) the second half kick in one pass (step 3 above);
-  // `keep`: the pair forces are stored too (pf; sleeping only). With some particles asleep
+  // `keep`: the pair forces are stored too (pf; sleeping only); `watch`: this step's
+  // sleeping watch (finish). With some particles asleep
   // (Sleepers), every row but those held whole is walked: held pairs are skipped (held_f), a
   // live sleeping particle's sum is its wake test (as asleep_sum), and (keep) every other
   // pair force is stored.
-  void forces(double dt_hist, bool kick, bool keep);
+  void forces(double dt_hist, bool kick, bool keep, bool watch);
   template <bool Sleepers>
   void cross_pair(std::size_t c, double dt_hist);
   template <bool Sleepers>
@@ -445,7 +454,7 @@ class EngineFor final : public LawEngine {
   // Some asleep and few live: the pair forces of the live particles stored, then summed per
   // particle.
   void pair_forces(double dt_hist);
-  void sum_forces(double dt_hist, bool kick);
+  void sum_forces(double dt_hist, bool kick, bool watch);
   // The contact of listed pair p = (i, j) that touches, d = x_i - x_j: the law's force on i,
   // n x F_t and the lever arms (torques -a n x F_t on each).
   struct PairContact {
@@ -469,6 +478,14 @@ class EngineFor final : public LawEngine {
   template <bool Sleepers, bool Cross>
   void batched_rows(std::uint32_t i0, std::uint32_t i1, std::uint32_t b1, std::uint32_t& next_cross,
                     double dt_hist, bool kick, bool watch, bool keep);
+  template <bool Cross, bool Listed>
+  void gather_motion(PairBatch<typename Law::Pair>& bt, std::uint32_t first, std::uint32_t n_rows,
+                     const std::uint32_t* rows, const std::uint32_t* row_end) const;
+  void evaluate(PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist) const;
+  // pair_forces over the live rows live_list[k0, k1): as many rows at a time as fit in a
+  // PairBatch, evaluated together; a row longer than a batch alone by awake_row or
+  // asleep_row.
+  void live_rows(std::size_t k0, std::size_t k1, double dt_hist);
   template <typename Also, typename Clear, typename Visit>
   void walk_row(std::size_t i, Also also, Clear clear, Visit visit);
   // One particle's part of pair_forces and sum_forces, awake or asleep (Sleep section).
@@ -640,9 +657,9 @@ void SolverState::split_blocks() {
 }
 
 template <typename Law, Tangential T>
-void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep) {
+void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep, bool watch) {
   if (blocks_for != nt || blocks_build != builds) split_blocks();
-  const bool watch = kick && sleep.enabled;
+  watch = watch && kick && sleep.enabled;
   keep = keep && !pf.empty();
   const std::size_t nb = block_start.size() - 1, nc = crossing.size();
   auto pass = [&]<bool Sleepers>() {
@@ -798,6 +815,62 @@ template <typename Law, Tangential T>
   batch_kernel(lw, bt, n_b, dt_hist);
 }
 
+// The motion of a batch's slots (relative velocities, spins, springs, the pair constants),
+// gathered row by row after their geometry: the n_rows rows from `first` (or, Listed, the
+// rows rows[0, n_rows)), whose entries end at row_end[k] for the k-th.
+template <typename Law, Tangential T>
+template <bool Cross, bool Listed>
+[[gnu::always_inline]] inline void EngineFor<Law, T>::gather_motion(PairBatch<typename Law::Pair>& bt,
+                                                                    std::uint32_t first, std::uint32_t n_rows,
+                                                                    const std::uint32_t* rows,
+                                                                    const std::uint32_t* row_end) const {
+  using Batch = PairBatch<typename Law::Pair>;
+  const Vec3* const vps = vp.data();
+  const Vec3* const wps = wp.data();
+  const Vec3* const vs = v.data();
+  const Vec3* const ws = w.data();
+  const Vec3* const xis = xi.data();
+  const typename Law::Pair* const pcs = pc.data();
+  std::uint32_t e = 0;
+  auto row = [&](std::uint32_t i, std::uint32_t e1) [[gnu::always_inline]] {
+    if (e == e1) return;
+    const Vec3 vp_i = vps[i], wp_i = wps[i], v_i = vs[i], w_i = ws[i];
+    for (; e < e1; ++e) {
+      const std::uint32_t k = Cross ? bt.slot[e] : e;
+      if (Cross && k == Batch::kCross) continue;
+      const std::uint32_t j = bt.second[e], p = bt.pair[e];
+      const Vec3 dvp = vp_i - vps[j];
+      bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
+      bt.wpix[k] = wp_i.x, bt.wpiy[k] = wp_i.y, bt.wpiz[k] = wp_i.z;
+      const Vec3 wp_j = wps[j];
+      bt.wpjx[k] = wp_j.x, bt.wpjy[k] = wp_j.y, bt.wpjz[k] = wp_j.z;
+      bt.pc[k] = pcs[p];
+      if constexpr (kFriction) {
+        const Vec3 dv = v_i - vs[j], w_j = ws[j], xp = xis[p];
+        bt.dvx[k] = dv.x, bt.dvy[k] = dv.y, bt.dvz[k] = dv.z;
+        bt.wix[k] = w_i.x, bt.wiy[k] = w_i.y, bt.wiz[k] = w_i.z;
+        bt.wjx[k] = w_j.x, bt.wjy[k] = w_j.y, bt.wjz[k] = w_j.z;
+        bt.xix[k] = xp.x, bt.xiy[k] = xp.y, bt.xiz[k] = xp.z;
+      }
+    }
+  };
+  if constexpr (Listed)
+    for (std::uint32_t q = 0; q < n_rows; ++q) row(rows[q], row_end[q]);
+  else
+    for (std::uint32_t i = first; i < first + n_rows; ++i) row(i, row_end[i - first]);
+}
+
+// The batch's n_b slots through the contact kernel: four contacts at once where the
+// processor has AVX2 (without FMA, so the results are the same bits as the two at once of
+// SSE2), else two.
+template <typename Law, Tangential T>
+[[gnu::always_inline]] inline void EngineFor<Law, T>::evaluate(PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
+                                                               double dt_hist) const {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) evaluate_batch_avx2(law, bt, n_b, dt_hist);
+  else evaluate_batch(law, bt, n_b, dt_hist);
+}
+
 // Rows [i0, i1) of a block, as fused_block walks them one by one, with the same operations
 // in the same order: first every listed pair of the rows is tested (walk_row's first
 // pass), then the touching ones are gathered and evaluated together,
@@ -863,42 +936,8 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       for (std::uint32_t p = p0; p < p1; ++p)
         if (!(held_i && asleep[second[p]])) pf[p] = Vec3{};
   }
-  {
-    const Vec3* const vps = vp.data();
-    const Vec3* const wps = wp.data();
-    const Vec3* const vs = v.data();
-    const Vec3* const ws = w.data();
-    const typename Law::Pair* const pcs = pc.data();
-    std::uint32_t e = 0;
-    for (std::uint32_t i = i0; i < i1; ++i) {
-      const std::uint32_t e1 = row_end[i - i0];
-      if (e == e1) continue;
-      const Vec3 vp_i = vps[i], wp_i = wps[i], v_i = vs[i], w_i = ws[i];
-      for (; e < e1; ++e) {
-        const std::uint32_t k = Cross ? bt.slot[e] : e;
-        if (Cross && k == Batch::kCross) continue;
-        const std::uint32_t j = bt.second[e], p = bt.pair[e];
-        const Vec3 dvp = vp_i - vps[j];
-        bt.dvpx[k] = dvp.x, bt.dvpy[k] = dvp.y, bt.dvpz[k] = dvp.z;
-        bt.wpix[k] = wp_i.x, bt.wpiy[k] = wp_i.y, bt.wpiz[k] = wp_i.z;
-        const Vec3 wp_j = wps[j];
-        bt.wpjx[k] = wp_j.x, bt.wpjy[k] = wp_j.y, bt.wpjz[k] = wp_j.z;
-        bt.pc[k] = pcs[p];
-        if constexpr (kFriction) {
-          const Vec3 dv = v_i - vs[j], w_j = ws[j], xp = xis[p];
-          bt.dvx[k] = dv.x, bt.dvy[k] = dv.y, bt.dvz[k] = dv.z;
-          bt.wix[k] = w_i.x, bt.wiy[k] = w_i.y, bt.wiz[k] = w_i.z;
-          bt.wjx[k] = w_j.x, bt.wjy[k] = w_j.y, bt.wjz[k] = w_j.z;
-          bt.xix[k] = xp.x, bt.xiy[k] = xp.y, bt.xiz[k] = xp.z;
-        }
-      }
-    }
-  }
-  // Four contacts at once where the processor has AVX2 (without FMA, so the results are
-  // the same bits as the two at once of SSE2), else two.
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) evaluate_batch_avx2(law, bt, n_b, dt_hist);
-  else evaluate_batch(law, bt, n_b, dt_hist);
+  gather_motion<Cross, false>(bt, i0, i1 - i0, nullptr, row_end);
+  evaluate(bt, n_b, dt_hist);
   Vec3* const fcs = fc.data();
   Vec3* const tcs = tc.data();
   std::uint32_t e = 0;
@@ -933,14 +972,94 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
   }
 }
 
+// Each live row's results (pf, ptj and xi of its own pairs, fc and tc of it) are its own,
+// so the rows may go in any grouping: the chunks of the live list and their batches change
+// no bit.
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::pair_forces(double dt_hist) {
-  const std::size_t nl = live_list.size();
+  constexpr std::size_t kChunk = 256;  // live rows per task
+  const std::size_t nl = live_list.size(), chunks = (nl + kChunk - 1) / kChunk;
 #pragma omp parallel for num_threads(nt) schedule(static)
-  for (std::size_t k = 0; k < nl; ++k) {
-    const std::uint32_t i = live_list[k];
-    if (asleep[i]) asleep_row(i, dt_hist);
-    else awake_row(i, dt_hist);
+  for (std::size_t c = 0; c < chunks; ++c) live_rows(c * kChunk, std::min(nl, (c + 1) * kChunk), dt_hist);
+}
+
+// As awake_row and asleep_row, row by row, with the same operations: every listed pair of
+// an awake row is tested (its spring cleared if apart), and of a sleeping row those with an
+// awake partner (the others are held); the touching ones are evaluated together; then each
+// row sums its pairs in order and stores them (pf, ptj).
+template <typename Law, Tangential T>
+void EngineFor<Law, T>::live_rows(std::size_t k0, std::size_t k1, double dt_hist) {
+  using Batch = PairBatch<typename Law::Pair>;
+  Batch bt;
+  const std::uint32_t* const row = pairs.row_start.data();
+  const std::uint32_t* const second = pairs.second.data();
+  const std::uint32_t* const rows = live_list.data();
+  const Vec3* const xs = x.data();
+  const double* const rs_of = r.data();
+  Vec3* const xis = xi.data();
+  Vec3* const pfs = pf.data();
+  Vec3* const ptjs = ptj.data();
+  std::uint32_t row_end[Batch::kSize];
+  std::size_t k = k0;
+  while (k < k1) {
+    const std::uint32_t first = rows[k];
+    if (row[first + 1] - row[first] > Batch::kSize) {
+      if (asleep[first]) asleep_row(first, dt_hist);
+      else awake_row(first, dt_hist);
+      ++k;
+      continue;
+    }
+    // The rows from k whose listed pairs fit in the batch together.
+    std::uint32_t n_rows = 0, listed = 0, n_b = 0;
+    for (; k + n_rows < k1 && n_rows < Batch::kSize; ++n_rows) {
+      const std::uint32_t i = rows[k + n_rows], p0 = row[i], p1 = row[i + 1];
+      if (listed + (p1 - p0) > Batch::kSize) break;
+      listed += p1 - p0;
+      const Vec3 x_i = xs[i];
+      const double ri = rs_of[i];
+      const bool held_i = asleep[i] != 0;
+      for (std::uint32_t p = p0; p < p1; ++p) {
+        const std::uint32_t j = second[p];
+        if (held_i && asleep[j]) continue;  // held (held_f)
+        const Vec3 d = x_i - xs[j];
+        const double rj = rs_of[j], rs = ri + rj;
+        const bool touch = dot(d, d) < rs * rs;
+        pfs[p] = Vec3{};
+        if constexpr (kTorques) ptjs[p] = Vec3{};
+        if constexpr (kFriction) {
+          if (held_i) xis[p] = touch ? xis[p] : Vec3{};
+          else xis[p] *= static_cast<double>(touch);
+        }
+        bt.pair[n_b] = p;
+        bt.second[n_b] = j;
+        bt.dx[n_b] = d.x, bt.dy[n_b] = d.y, bt.dz[n_b] = d.z;
+        bt.ri[n_b] = ri, bt.rj[n_b] = rj;
+        n_b += static_cast<std::uint32_t>(touch);
+      }
+      row_end[n_rows] = n_b;
+    }
+    gather_motion<false, true>(bt, 0, n_rows, rows + k, row_end);
+    evaluate(bt, n_b, dt_hist);
+    std::uint32_t e = 0;
+    for (std::uint32_t q = 0; q < n_rows; ++q) {
+      const std::uint32_t i = rows[k + q], e1 = row_end[q];
+      Vec3 fi{}, ti{};
+      for (; e < e1; ++e) {
+        const std::uint32_t p = bt.pair[e];
+        const Vec3 fk{bt.fx[e], bt.fy[e], bt.fz[e]};
+        fi += fk;
+        pfs[p] = fk;
+        if constexpr (kTorques) {
+          const Vec3 nxt{bt.nxtx[e], bt.nxty[e], bt.nxtz[e]};
+          ti -= bt.ai[e] * nxt;
+          ptjs[p] = -bt.aj[e] * nxt;
+        }
+        if constexpr (kFriction) xis[p] = Vec3{bt.xix[e], bt.xiy[e], bt.xiz[e]};
+      }
+      fc[i] = fi;
+      if (!asleep[i]) tc[i] = ti;
+    }
+    k += n_rows;
   }
 }
 
@@ -1054,8 +1173,8 @@ inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
 }
 
 template <typename Law, Tangential T>
-void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick) {
-  const bool watch = kick && sleep.enabled;
+void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick, bool watch) {
+  watch = watch && kick && sleep.enabled;
   const std::size_t nl = live_list.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t k = 0; k < nl; ++k) {
@@ -1122,7 +1241,7 @@ template <typename Law, Tangential T>
       still = spin2 * r2 < speed2;
     }
     if (still) fw[i] = f - f_pairs;
-    quiet[i] = still ? std::min(quiet[i] + 1, sleep_window) : 0u;
+    quiet[i] = still ? std::min(quiet[i] + watch_every, sleep_window) : 0u;
   }
 }
 
@@ -1493,7 +1612,8 @@ struct Solver::Impl {
 
 Solver::Solver(const Params& params, std::vector<Particle> particles)
     : params_(params), n_(particles.size()), impl_(std::make_unique<Impl>()) {
-  impl_->engine = validate(params_, particles).engine(params_.contact, params_.rotation);
+  const ContactLawEntry law = validate(params_, particles);
+  impl_->engine = law.engine(params_.contact, params_.rotation);
   LawEngine& s = *impl_->engine;
   for (const Particle& p : particles) s.r_max = std::max(s.r_max, p.radius);
   if (params_.skin == 0.0) params_.skin = 0.2 * s.r_max;  // 0.1 x the largest diameter
@@ -1534,7 +1654,12 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
     s.accel2 = z.force * z.force * g2;
     s.wake2 = z.wake_force * z.wake_force * g2;
     s.sleep_window = static_cast<std::uint32_t>(std::max(1.0, std::ceil(z.time / s.dt)));
-    s.check_every = std::max<Tick>(1, s.sleep_window / 4);
+    // A look at each particle's motion four times in the contact time of the lightest pair
+    // (its shortest), and a look for sleepers every quarter of the window, at one of them.
+    const double t_c = n > 0 ? law.contact_time(params_.contact, 0.5 * lightest_mass(particles, "particles")) : 0.0;
+    s.watch_every = static_cast<std::uint32_t>(std::clamp(std::floor(0.25 * t_c / s.dt), 1.0, 64.0));
+    s.watch_every = std::min(s.watch_every, std::max<std::uint32_t>(1, s.sleep_window / 16));
+    s.check_every = std::max<Tick>(s.watch_every, (s.sleep_window / 4) / s.watch_every * s.watch_every);
     s.asleep.assign(n, 0);
     s.live.assign(n, 1);
     s.wake.assign(n, 0);

@@ -84,7 +84,8 @@ struct Sleep {
   /// ... and the net force (contacts, walls, gravity, external) below this fraction of the
   /// particle's weight m |g| [-] (run.skip.sleep_force) ...
   double force = 0.02;
-  /// ... at every step for this long [s] (run.skip.sleep_time).
+  /// ... at every look for this long [s] (run.skip.sleep_time): four looks in the contact
+  /// time of the lightest pair, and at least 16 in the window.
   double time = 5.0e-3;
   /// A sleeping particle's external force may move this fraction of its weight, and its
   /// contact force this fraction of its load, before it wakes [-] (run.skip.wake_force).
