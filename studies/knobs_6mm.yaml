@@ -5,6 +5,8 @@
 # 1% or at 0.4 s. One thread per process, two points at a time: about 35 minutes on 2
 # cores. Needs runs/settle_6mm/bed.h5.
 name: knobs_6mm
+# The records of its finished points, kept in the tree (scripts/study: records).
+records: studies/records/knobs_6mm
 velocities: [0.4, 1.0, 1.3, 1.7]
 set:
   run.duration: 0.4
