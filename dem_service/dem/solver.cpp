@@ -441,8 +441,8 @@ class EngineFor final : public LawEngine {
 
   void rebuild();
   // The contact forces, walls and (kick) the second half kick in one pass (step 3 above);
-  // `keep`: the pair forces are stored too (pf; sleeping only); `watch`: this step's
-  // sleeping watch (finish). With some particles asleep
+  // `keep`: the pair forces are stored too (pf; sleeping only); `watch` (sleeping, with
+  // kick only): this step's sleeping watch (finish). With some particles asleep
   // (Sleepers), every row but those held whole is walked: held pairs are skipped (held_f), a
   // live sleeping particle's sum is its wake test (as asleep_sum), and (keep) every other
   // pair force is stored.
@@ -659,7 +659,6 @@ void SolverState::split_blocks() {
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::forces(double dt_hist, bool kick, bool keep, bool watch) {
   if (blocks_for != nt || blocks_build != builds) split_blocks();
-  watch = watch && kick && sleep.enabled;
   keep = keep && !pf.empty();
   const std::size_t nb = block_start.size() - 1, nc = crossing.size();
   auto pass = [&]<bool Sleepers>() {
@@ -1174,7 +1173,6 @@ inline void EngineFor<Law, T>::asleep_row(std::size_t i, double dt_hist) {
 
 template <typename Law, Tangential T>
 void EngineFor<Law, T>::sum_forces(double dt_hist, bool kick, bool watch) {
-  watch = watch && kick && sleep.enabled;
   const std::size_t nl = live_list.size();
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (std::size_t k = 0; k < nl; ++k) {
@@ -1612,8 +1610,7 @@ struct Solver::Impl {
 
 Solver::Solver(const Params& params, std::vector<Particle> particles)
     : params_(params), n_(particles.size()), impl_(std::make_unique<Impl>()) {
-  const ContactLawEntry law = validate(params_, particles);
-  impl_->engine = law.engine(params_.contact, params_.rotation);
+  impl_->engine = validate(params_, particles).engine(params_.contact, params_.rotation);
   LawEngine& s = *impl_->engine;
   for (const Particle& p : particles) s.r_max = std::max(s.r_max, p.radius);
   if (params_.skin == 0.0) params_.skin = 0.2 * s.r_max;  // 0.1 x the largest diameter
@@ -1656,7 +1653,7 @@ Solver::Solver(const Params& params, std::vector<Particle> particles)
     s.sleep_window = static_cast<std::uint32_t>(std::max(1.0, std::ceil(z.time / s.dt)));
     // A look at each particle's motion four times in the contact time of the lightest pair
     // (its shortest), and a look for sleepers every quarter of the window, at one of them.
-    const double t_c = n > 0 ? law.contact_time(params_.contact, 0.5 * lightest_mass(particles, "particles")) : 0.0;
+    const double t_c = n > 0 ? default_time_step(params_, particles, 1.0) : 0.0;
     s.watch_every = static_cast<std::uint32_t>(std::clamp(std::floor(0.25 * t_c / s.dt), 1.0, 64.0));
     s.watch_every = std::min(s.watch_every, std::max<std::uint32_t>(1, s.sleep_window / 16));
     s.check_every = std::max<Tick>(s.watch_every, (s.sleep_window / 4) / s.watch_every * s.watch_every);
