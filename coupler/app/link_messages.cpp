@@ -108,7 +108,11 @@ void take_state(const wire::State& s, std::size_t n, bool with_radii, const std:
   into.bed_height = s.bed_height();
   into.bulk_packing_fraction = s.bulk_packing_fraction();
   into.partial = s.partial();
+  // changed_from_* hold as many entries as changed (a checkpoint reads them so): a whole
+  // answer after a partial one must not leave the partial one's behind.
   into.changed.clear();
+  into.changed_from_position.clear();
+  into.changed_from_velocity.clear();
   // Particles that left through an open face (before the positions: a partial answer
   // returns early).
   into.newly_removed.assign(s.removed().begin(), s.removed().end());
