@@ -9,8 +9,10 @@ target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_core PUBLIC cgc_core OpenMP::OpenMP_CXX PRIVATE cgc_warnings)
 # The contact kernel's loop over a batch of pairs is vectorised only where a square root
 # need not set errno and the floating-point operations of both sides of a selection may
-# be evaluated (they raise no trap here): the values are the same IEEE results.
-target_compile_options(dem_core PRIVATE -fno-math-errno -fno-trapping-math)
+# be evaluated (they raise no trap here): the values are the same IEEE results. No
+# multiply and add is fused (AVX-512 brings FMA with it), so that every vector width and
+# the scalar code give the same bits.
+target_compile_options(dem_core PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
 # The one mapping of the wire's DemSetup and Forces to dem_core's structs, shared by every
 # DEM program of cgcosim (dem_service and dem_lammps).

@@ -473,6 +473,8 @@ class EngineFor final : public LawEngine {
   static void evaluate_batch(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist);
   static void evaluate_batch_avx2(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
                                   double dt_hist);
+  static void evaluate_batch_avx512(const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
+                                    double dt_hist);
   // Rows [i0, i1) of a block, whose listed pairs fit in one PairBatch: their touching pairs
   // evaluated as one batch, then each row summed and finished (or, asleep, held).
   template <bool Sleepers, bool Cross>
@@ -637,10 +639,22 @@ void EngineFor<Law, T>::rebuild() {
   }
 }
 
+// The blocks hold equal work: a particle weighs as its listed pairs and its own step (the
+// kicks, about one pair), and as two more if it is near a wall. The split changes no result.
 void SolverState::split_blocks() {
   const std::size_t n = x.size(), nb = static_cast<std::size_t>(nt);
-  block_start.resize(nb + 1);
-  for (std::size_t b = 0; b <= nb; ++b) block_start[b] = static_cast<std::uint32_t>(n * b / nb);
+  auto weight = [&](std::size_t i) {
+    return std::uint64_t{pairs.row_start[i + 1] - pairs.row_start[i]} + 1 + (wall_at[i] != kFar ? 2 : 0);
+  };
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) total += weight(i);
+  block_start.assign(nb + 1, static_cast<std::uint32_t>(n));
+  block_start[0] = 0;
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0, b = 1; i < n && b < nb; ++i) {
+    sum += weight(i);
+    while (b < nb && sum * nb >= total * b) block_start[b++] = static_cast<std::uint32_t>(i + 1);
+  }
   block_cross.resize(nb);
   crossing.clear();
   for (std::size_t b = 0; b < nb; ++b) {
@@ -813,6 +827,11 @@ template <typename Law, Tangential T>
                                                                       std::uint32_t n_b, double dt_hist) {
   batch_kernel(lw, bt, n_b, dt_hist);
 }
+template <typename Law, Tangential T>
+[[gnu::target("avx512f,prefer-vector-width=512")]] void EngineFor<Law, T>::evaluate_batch_avx512(
+    const Law& lw, PairBatch<typename Law::Pair>& bt, std::uint32_t n_b, double dt_hist) {
+  batch_kernel(lw, bt, n_b, dt_hist);
+}
 
 // The motion of a batch's slots (relative velocities, spins, springs, the pair constants),
 // gathered row by row after their geometry: the n_rows rows from `first` (or, Listed, the
@@ -865,8 +884,9 @@ template <bool Cross, bool Listed>
 template <typename Law, Tangential T>
 [[gnu::always_inline]] inline void EngineFor<Law, T>::evaluate(PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
                                                                double dt_hist) const {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) evaluate_batch_avx2(law, bt, n_b, dt_hist);
+  static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 2;
+  if (width == 8) evaluate_batch_avx512(law, bt, n_b, dt_hist);
+  else if (width == 4) evaluate_batch_avx2(law, bt, n_b, dt_hist);
   else evaluate_batch(law, bt, n_b, dt_hist);
 }
 
@@ -928,7 +948,9 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
       // held pair is no entry (held_f has its force) unless it crosses.
       if constexpr (Cross) n_e += static_cast<std::uint32_t>((touch & !held_pair) | crossing_pair);
       n_b += static_cast<std::uint32_t>(touch & !crossing_pair & !held_pair);
-      if constexpr (kFriction) xis[p] *= static_cast<double>(touch);
+      // A spring of a pair apart is cleared; without sleepers or cross pairs, every spring
+      // of the rows is cleared at once below, and those in contact written back.
+      if constexpr (kFriction && (Sleepers || Cross)) xis[p] *= static_cast<double>(touch);
     }
     row_end[i - i0] = Cross ? n_e : n_b;
     if (keep)
@@ -936,6 +958,8 @@ void EngineFor<Law, T>::batched_rows(std::uint32_t i0, std::uint32_t i1, std::ui
         if (!(held_i && asleep[second[p]])) pf[p] = Vec3{};
   }
   gather_motion<Cross, false>(bt, i0, i1 - i0, nullptr, row_end);
+  if constexpr (kFriction && !Sleepers && !Cross)
+    std::fill(xis + row[i0], xis + row[i1], Vec3{});  // the springs in contact now in the batch
   evaluate(bt, n_b, dt_hist);
   Vec3* const fcs = fc.data();
   Vec3* const tcs = tc.data();
@@ -1369,18 +1393,21 @@ double SolverState::kick_drift() {
   // call per particle cost more than the step.
   auto pass = [&]<bool Drag, bool Open>() {
     const double h = 0.5 * dt;
+    // The values in locals: the arrays could alias, and the compiler would reload them.
     auto move = [&](std::size_t i) [[gnu::always_inline]] {
       Vec3 a = (fc[i] + f_ext[i]) * inv_m[i] + g;
       if constexpr (Drag) a += (beta[i] * inv_m[i]) * (u[i] - v[i]);
-      v[i] += h * a;
-      w[i] += (h * inv_i[i]) * tc[i];
-      x[i] += dt * v[i];
-      vp[i] = v[i] + h * a;
-      wp[i] = w[i] + (h * inv_i[i]) * tc[i];
-      const Vec3 d = x[i] - x_build[i];
+      const Vec3 kick_w = (h * inv_i[i]) * tc[i];
+      const Vec3 v_i = v[i] + h * a, w_i = w[i] + kick_w, x_i = x[i] + dt * v_i;
+      v[i] = v_i;
+      w[i] = w_i;
+      x[i] = x_i;
+      vp[i] = v_i + h * a;
+      wp[i] = w_i + kick_w;
+      const Vec3 d = x_i - x_build[i];
       // A particle that left through an open face forces the rebuild that removes it.
       if constexpr (Open) {
-        if (left_face(x[i]) >= 0) return std::numeric_limits<double>::infinity();
+        if (left_face(x_i) >= 0) return std::numeric_limits<double>::infinity();
       }
       return dot(d, d);
     };
