@@ -33,11 +33,7 @@ beds:
     velocities: [0.3, 0.6, 0.8, 1.0, 1.2, {velocity: 1.6, set: *fast}]
   - name: 2mm
     scene: scenes/bed_cg_2mm.yaml
-    # The resolved 2 mm bed (291,914 grains) costs about 7 CPU hours per 2 s of fluidised
-    # gas here: it is timed on the first 0.5 s (T_ref / T per simulated second; its
-    # fluidised statistics over 0.25-0.5 s, docs/STUDY.md). Below lift-off it stops at
-    # its known answer (run.stop_when), as every point does, well before.
-    reference: {scene: scenes/bed_2mm.yaml, set: {run.skip.sleep: true, run.duration: 0.5}}
+    reference: {scene: scenes/bed_2mm.yaml, set: {run.skip.sleep: true}}
     velocities: [0.3, 0.5, 0.7, 0.9, {velocity: 1.2, set: *fast}]
   - name: 1.5mm
     scene: scenes/bed_cg_2mm.yaml
