@@ -15,11 +15,12 @@
 // is stored per pair.
 //   Within a block the rows go in batches of consecutive rows (PairBatch, batched_rows):
 // their touching pairs are gathered into one array per component and the contact kernel
-// runs over them in one loop that the compiler vectorises (four contacts at once with
-// AVX2, two with SSE2; the law is written without branches for it), and then each row
-// sums its pairs in order and is kicked. The kernel does the same IEEE operations on each
-// contact as the scalar code (no FMA, no reassociation), so the results are the same bits
-// whichever the vector width.
+// runs over them in one loop that the compiler vectorises (eight contacts at once with
+// AVX-512, four with AVX2, two with SSE2; the law is written without branches for it), and
+// then each row sums its pairs in order and is kicked. The kernel does the same IEEE
+// operations on each contact as the scalar code (no FMA: dem_core is built with
+// -ffp-contract=off; no reassociation), so the results are the same bits whichever the
+// vector width.
 //
 // The dashpots see a predicted full-step velocity v(t+dt) ~ v(t+dt/2) + dt/2 a(t)
 // (Groot & Warren 1997, J. Chem. Phys. 107:4423, lambda = 1/2) rather than the half-step
@@ -878,9 +879,9 @@ template <bool Cross, bool Listed>
     for (std::uint32_t i = first; i < first + n_rows; ++i) row(i, row_end[i - first]);
 }
 
-// The batch's n_b slots through the contact kernel: four contacts at once where the
-// processor has AVX2 (without FMA, so the results are the same bits as the two at once of
-// SSE2), else two.
+// The batch's n_b slots through the contact kernel: eight contacts at once where the
+// processor has AVX-512, four where it has AVX2, else the two of SSE2 (without FMA, so the
+// results are the same bits at every width).
 template <typename Law, Tangential T>
 [[gnu::always_inline]] inline void EngineFor<Law, T>::evaluate(PairBatch<typename Law::Pair>& bt, std::uint32_t n_b,
                                                                double dt_hist) const {

@@ -11,6 +11,7 @@ cgc_add_gtest(dem_core_tests
     test_drag.cpp
     test_friction.cpp
     test_lattice.cpp
+    test_neighbour.cpp
     test_open_domain.cpp
     test_sleep.cpp
     test_time_step.cpp
