@@ -52,6 +52,8 @@ CellGrid make_grid(const std::vector<Vec3>& x, double cutoff, int threads) {
     // Edge len / c >= edge; a degenerate axis (all particles in one plane) gets one cell.
     g.inv_size[a] = len > 0.0 ? static_cast<double>(c) / len : 1.0;
   }
+  // Fewest cells fastest; ties in axis order (a stable sort of three).
+  std::stable_sort(g.order, g.order + 3, [&](int a, int b) { return g.n[a] < g.n[b]; });
   return g;
 }
 
@@ -79,14 +81,16 @@ void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::ve
   for (std::size_t i = 0; i < n; ++i) ++cell_start[grid.cell_of(x[i]) + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
 
-  // The 13 forward neighbour cells (lexicographically positive offsets in (z, y, x)).
+  // The 13 forward neighbour cells: offsets lexicographically positive from the slowest
+  // axis of the numbering to the fastest, in the order of their indices.
   int offsets[13][3];
   int k = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dz > 0 || (dz == 0 && dy > 0) || (dz == 0 && dy == 0 && dx > 0)) {
-          offsets[k][0] = dx; offsets[k][1] = dy; offsets[k][2] = dz; ++k;
+  const int fast = grid.order[0], mid = grid.order[1], slow = grid.order[2];
+  for (int ds = -1; ds <= 1; ++ds)
+    for (int dm = -1; dm <= 1; ++dm)
+      for (int df = -1; df <= 1; ++df)
+        if (ds > 0 || (ds == 0 && dm > 0) || (ds == 0 && dm == 0 && df > 0)) {
+          offsets[k][fast] = df; offsets[k][mid] = dm; offsets[k][slow] = ds; ++k;
         }
 
   const std::size_t nb = blocks(n);
@@ -112,13 +116,10 @@ void build_pairs(const CellGrid& grid, const std::vector<Vec3>& x, const std::ve
       const std::size_t own = grid.cell_of(xi);
       scan(i + 1, cell_start[own + 1]);
       for (const auto& o : offsets) {
-        const int cx = c[0] + o[0], cy = c[1] + o[1], cz = c[2] + o[2];
-        if (cx < 0 || cy < 0 || cz < 0 || cx >= grid.n[0] || cy >= grid.n[1] || cz >= grid.n[2])
+        const int cn[3] = {c[0] + o[0], c[1] + o[1], c[2] + o[2]};
+        if (cn[0] < 0 || cn[1] < 0 || cn[2] < 0 || cn[0] >= grid.n[0] || cn[1] >= grid.n[1] || cn[2] >= grid.n[2])
           continue;
-        const std::size_t cell = static_cast<std::size_t>(cx) +
-                                 static_cast<std::size_t>(grid.n[0]) *
-                                     (static_cast<std::size_t>(cy) +
-                                      static_cast<std::size_t>(grid.n[1]) * static_cast<std::size_t>(cz));
+        const std::size_t cell = grid.index(cn);
         scan(cell_start[cell], cell_start[cell + 1]);
       }
       count[i] = static_cast<std::uint32_t>(out.size() - before);

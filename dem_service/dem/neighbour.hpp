@@ -14,11 +14,16 @@
 
 namespace cgc::dem {
 
-/// A regular grid of cells over a box; cell (i, j, k) has index i + nx (j + ny k).
+/// A regular grid of cells over a box. The cells are numbered along the axis of fewest
+/// cells fastest and along that of most slowest (order[0], order[1], order[2]: cell c has
+/// index c[o0] + n[o0] (c[o1] + n[o1] c[o2])), so that a cell's neighbours across the
+/// slowest axis, a layer of cells away in memory, are as near as the box allows, and a
+/// split of the particles into consecutive blocks cuts the box across its longest side.
 struct CellGrid {
   Vec3 origin;                 ///< lowest corner [m]
   double inv_size[3] = {1.0, 1.0, 1.0};  ///< 1 / cell edge per axis [1/m]
   int n[3] = {1, 1, 1};        ///< cells per axis
+  int order[3] = {0, 1, 2};    ///< the axes from fastest to slowest in the numbering
 
   /// Number of cells.
   std::size_t cells() const {
@@ -32,12 +37,17 @@ struct CellGrid {
     const int i = static_cast<int>(c);
     return i < n[axis] ? i : n[axis] - 1;
   }
+  /// Index of the cell of coordinates c (each within the grid).
+  std::size_t index(const int c[3]) const {
+    const int a = order[0], b = order[1], s = order[2];
+    return static_cast<std::size_t>(c[a]) +
+           static_cast<std::size_t>(n[a]) *
+               (static_cast<std::size_t>(c[b]) + static_cast<std::size_t>(n[b]) * static_cast<std::size_t>(c[s]));
+  }
   /// Index of the cell holding `x`.
   std::size_t cell_of(const Vec3& x) const {
-    return static_cast<std::size_t>(coord(x, 0)) +
-           static_cast<std::size_t>(n[0]) *
-               (static_cast<std::size_t>(coord(x, 1)) +
-                static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(coord(x, 2)));
+    const int c[3] = {coord(x, 0), coord(x, 1), coord(x, 2)};
+    return index(c);
   }
 };
 

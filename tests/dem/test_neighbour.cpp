@@ -1,6 +1,6 @@
-// The neighbour list against every pair tested directly: the cell grid, its numbering and
-// the 13 forward cells must together list each close pair once, with i < j in the sorted
-// order, whichever axis of the box is longest.
+// The neighbour list against every pair tested directly: the cell grid, its numbering (the
+// axis of most cells slowest) and the 13 forward cells must together list each close pair
+// once, with i < j in the sorted order, whichever axis of the box is longest.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,6 +37,7 @@ TEST_P(NeighbourList, ListsEveryPairCloserThanTheCutOffOnceWhicheverAxisIsLonges
   const double skin = 0.4e-3, r_max = *std::max_element(r0.begin(), r0.end());
   for (const int threads : {1, 2}) {
     const CellGrid grid = make_grid(x0, 2.0 * r_max + skin, threads);
+    EXPECT_EQ(grid.order[2], longest) << "the longest axis is numbered slowest";
     const std::vector<std::uint32_t> order = cell_order(grid, x0, threads);
     std::vector<Vec3> x;
     std::vector<double> r;

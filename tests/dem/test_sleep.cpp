@@ -27,11 +27,13 @@ std::size_t count_asleep(const Solver& s) {
   return n;
 }
 
-// A bed of `count` 6 mm grains (PAPER.md Table 1) poured bottom-up into a 5 x 5 cm box.
+// A bed of 6 mm grains (PAPER.md Table 1) and its solver's parameters.
 struct Pour {
   Params params;
   std::vector<Particle> particles;
 };
+
+// `count` grains poured bottom-up into a box of `width` x `depth` (5 x 5 cm by default).
 
 Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   Pour b;
@@ -41,6 +43,30 @@ Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   lattice.jitter = 1e-4;
   lattice.seed = 5;
   lattice.count = count;
+  lattice.fill = LatticeFill::kBottomUp;
+  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
+  b.params.walls.lo = {0, 0, 0};
+  b.params.walls.hi = lattice.hi;
+  b.params.dt = default_time_step(b.params, b.particles);
+  b.params.sleep.enabled = true;
+  return b;
+}
+
+// A bed at rest without a pour: `layers` layers of 10 x 10 touching 6 mm grains, a simple
+// cubic lattice in a 6 x 6 cm box that it fills wall to wall, compressing under its own
+// weight (as in OneAndTwoThreadsGiveBitIdenticalResults). A pour of the same grains realises its random packing differently with every
+// change of summation order (the cell numbering, the blocks of the threads), and one
+// realisation in three or so leaves a grain rolling free on the floor, or spinning about
+// the normal of its only contacts, for seconds: the law has no rolling or twisting
+// resistance, and such a grain is not asleep. The stack has no free grain in any order.
+// (Poured beds fall asleep in AGrainDroppedOnASleepingBed..., which does not need every
+// grain asleep by a given time.)
+Pour stack(std::size_t layers) {
+  Pour b;
+  LatticeSpec lattice;
+  lattice.hi = {0.06, 0.3, 0.06};
+  lattice.spacing = 6e-3;
+  lattice.count = 100 * layers;
   lattice.fill = LatticeFill::kBottomUp;
   for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
   b.params.walls.lo = {0, 0, 0};
@@ -97,12 +123,16 @@ void expect_diagnostics_recount(const Solver& s) {
 }
 
 TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
-  const Pour b = pour(400);
+  const Pour b = stack(4);
+  ASSERT_EQ(b.particles.size(), 400u);
   Solver s(b.params, b.particles);
-  // The bed falls 2 cm at most and settles in about 0.3 s (measured); 1 s is the limit.
-  const Tick limit = static_cast<Tick>(1.0 / b.params.dt);
+  // The stack compresses and falls asleep in 26.6 ms (measured, in either cell numbering);
+  // 0.1 s is the limit.
+  const Tick limit = static_cast<Tick>(0.1 / b.params.dt);
   const Tick taken = until_asleep(s, 100, limit);
   ASSERT_LT(taken, limit) << count_asleep(s) << " of " << s.size() << " asleep";
+  std::printf("[ sleep ] the stack of %zu grains all asleep at t = %.1f ms\n", s.size(),
+              1e3 * static_cast<double>(taken) * b.params.dt);
   const SleepStats st = s.sleep_stats();
   EXPECT_EQ(st.asleep, s.size());
   EXPECT_GE(st.sleeps, s.size());
@@ -137,10 +167,10 @@ TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
 }
 
 TEST(Sleep, AnUpwardForceAboveTheWeightWakesTheBedAtOnce) {
-  const Pour b = pour(400);
+  const Pour b = stack(4);
   Solver s(b.params, b.particles);
-  ASSERT_LT(until_asleep(s, 100, static_cast<Tick>(1.0 / b.params.dt)),
-            static_cast<Tick>(1.0 / b.params.dt));
+  ASSERT_LT(until_asleep(s, 100, static_cast<Tick>(0.1 / b.params.dt)),
+            static_cast<Tick>(0.1 / b.params.dt));
   // 1.5 weights up (a gas above lift-off) wakes every particle in the next step.
   const std::vector<double> m = s.masses();
   std::vector<Vec3> f(m.size());
@@ -149,7 +179,8 @@ TEST(Sleep, AnUpwardForceAboveTheWeightWakesTheBedAtOnce) {
   const std::vector<Vec3> x0 = s.positions();
   s.advance(1);
   EXPECT_EQ(count_asleep(s), 0u);
-  // Net upward force 0.5 m g on the free top grains: after 200 more steps every grain rose.
+  // Net upward force 0.5 m g on the top grains, and the springs of the compressed stack
+  // let go below them: after 200 more steps every grain rose.
   s.advance(200);
   const std::vector<Vec3> x1 = s.positions();
   std::size_t rose = 0;
