@@ -13,6 +13,7 @@
 
 #include "app/link_messages.hpp"
 #include "core/log.hpp"
+#include "core/text.hpp"
 #include "plumbing/transport.hpp"
 
 namespace cgc::coupler {
@@ -29,9 +30,13 @@ double since(Clock::time_point t0) {
 }
 
 /// The deadline of an answer (docs/PROTOCOL.md, Deadlines): kDeadlineFactor times the
-/// longest step the service has taken so far, at least kDeadlineFloor, at most
-/// run.step_timeout; run.step_timeout until it has answered one step.
-constexpr double kDeadlineFloor = 3.0;  // [s]
+/// longest step the service has taken so far, at least the floor, at most
+/// run.step_timeout; run.step_timeout until it has answered one step. The floor is the
+/// link's heartbeat bound (interval + timeout: 3 s by default) and kDeadlineMargin, so that
+/// a peer lost with its link (a cut cable, a vanished host) is reported as lost by its
+/// heartbeats, never first as a late answer; the deadline is for a peer that answers
+/// heartbeats and not its Advance.
+constexpr double kDeadlineMargin = 0.5;  // [s]
 constexpr double kDeadlineFactor = 10.0;
 
 /// The state letter of process `pid` in /proc (R, S, D, T, t, Z...); 0 when there is none.
@@ -89,7 +94,13 @@ struct Peer {
 
 struct Links::Impl {
   Impl(const std::string& endpoint, double timeout, std::int64_t max_message_bytes, const std::string& keys_dir)
-      : socket(endpoint, link_options(max_message_bytes, keys_dir)), step_timeout(timeout) {}
+      : options(link_options(max_message_bytes, keys_dir)),
+        socket(endpoint, options),
+        step_timeout(timeout),
+        deadline_floor(std::chrono::duration<double>(options.heartbeat_interval +
+                                                     options.effective_heartbeat_timeout())
+                           .count() +
+                       kDeadlineMargin) {}
 
   static plumbing::LinkOptions link_options(std::int64_t max_message_bytes, const std::string& keys_dir) {
     plumbing::LinkOptions o;
@@ -98,8 +109,10 @@ struct Links::Impl {
     return o;
   }
 
+  plumbing::LinkOptions options;
   plumbing::CouplerSocket socket;
   double step_timeout;
+  double deadline_floor;  ///< [s]
   Peer dem{"dem"}, fluid{"fluid"};
   Tick tick = 0;              ///< of the last message sent, for messages about failures
   double tick_seconds = 0.0;  ///< the DEM's step, once known
@@ -161,7 +174,7 @@ struct Links::Impl {
   /// How long `p` may take to answer what it was asked.
   double deadline(const Peer& p) const {
     if (!p.asked_step || p.longest <= 0.0) return step_timeout;
-    return std::min(step_timeout, std::max(kDeadlineFloor, kDeadlineFactor * p.longest));
+    return std::min(step_timeout, std::max(deadline_floor, kDeadlineFactor * p.longest));
   }
 
   /// What became of `p`, whose connection has closed or whose heartbeats stopped: on this
@@ -288,11 +301,11 @@ struct Links::Impl {
         case Incoming::Kind::kTimeout: {
           const std::string why =
               limit < step_timeout
-                  ? " (the deadline: " + std::to_string(kDeadlineFactor).substr(0, 4) + " x its longest step so far, " +
-                        std::to_string(p.longest) + " s, at least " + std::to_string(kDeadlineFloor).substr(0, 3) +
-                        " s)"
+                  ? " (the deadline: " + short_text(kDeadlineFactor) + " x its longest step so far, " +
+                        short_text(p.longest) + " s, at least " + short_text(deadline_floor) +
+                        " s, the link's heartbeat bound and " + short_text(kDeadlineMargin) + " s)"
                   : " (run.step_timeout)";
-          throw ServiceFailure(describe(p) + " stopped answering: no answer for " + std::to_string(limit) + " s" +
+          throw ServiceFailure(describe(p) + " stopped answering: no answer for " + short_text(limit) + " s" +
                                why + " at " + when(at) + alive_or_not(p));
         }
         case Incoming::Kind::kRefused:  // a stranger: the run goes on
