@@ -55,10 +55,12 @@ Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
 // A bed at rest without a pour: `layers` layers of 10 x 10 touching 6 mm grains, a simple
 // cubic lattice in a 6 x 6 cm box that it fills wall to wall, compressing under its own
 // weight (as in OneAndTwoThreadsGiveBitIdenticalResults). A pour of the same grains realises its random packing differently with every
-// change of summation order (the cell numbering, the blocks of the threads), and one
-// realisation in three or so leaves a grain rolling free on the floor, or spinning about
-// the normal of its only contacts, for seconds: the law has no rolling or twisting
-// resistance, and such a grain is not asleep. The stack has no free grain in any order.
+// change of summation order (the cell numbering, the blocks of the threads), and some
+// realisations leave a grain rolling free on the floor, or spinning about the normal of
+// its only contacts, for seconds (2 of 8 jitter seeds of pour(400) past 1 s in one cell
+// numbering; docs/PERFORMANCE.md, "The cells numbered up the bed"): the law has no
+// rolling or twisting resistance, and such a grain is not asleep. The stack has no free
+// grain in any order.
 // (Poured beds fall asleep in AGrainDroppedOnASleepingBed..., which does not need every
 // grain asleep by a given time.)
 Pour stack(std::size_t layers) {
