@@ -33,10 +33,19 @@ struct Pour {
   std::vector<Particle> particles;
 };
 
-// `count` grains poured bottom-up into a box of `width` x `depth` (5 x 5 cm by default).
-
-Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
+// The grains on the points of `lattice`, in the box of its region, with sleeping on.
+Pour on_lattice(const LatticeSpec& lattice) {
   Pour b;
+  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
+  b.params.walls.lo = lattice.lo;
+  b.params.walls.hi = lattice.hi;
+  b.params.dt = default_time_step(b.params, b.particles);
+  b.params.sleep.enabled = true;
+  return b;
+}
+
+// `count` grains poured bottom-up into a box of `width` x `depth` (5 x 5 cm by default).
+Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   LatticeSpec lattice;
   lattice.hi = {width, 0.3, depth > 0.0 ? depth : width};
   lattice.spacing = 6.3e-3;
@@ -44,38 +53,26 @@ Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   lattice.seed = 5;
   lattice.count = count;
   lattice.fill = LatticeFill::kBottomUp;
-  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
-  b.params.walls.lo = {0, 0, 0};
-  b.params.walls.hi = lattice.hi;
-  b.params.dt = default_time_step(b.params, b.particles);
-  b.params.sleep.enabled = true;
-  return b;
+  return on_lattice(lattice);
 }
 
-// A bed at rest without a pour: `layers` layers of 10 x 10 touching 6 mm grains, a simple
-// cubic lattice in a 6 x 6 cm box that it fills wall to wall, compressing under its own
-// weight (as in OneAndTwoThreadsGiveBitIdenticalResults). A pour of the same grains realises its random packing differently with every
-// change of summation order (the cell numbering, the blocks of the threads), and some
-// realisations leave a grain rolling free on the floor, or spinning about the normal of
-// its only contacts, for seconds (2 of 8 jitter seeds of pour(400) past 1 s in one cell
-// numbering; docs/PERFORMANCE.md, "The cells numbered up the bed"): the law has no
-// rolling or twisting resistance, and such a grain is not asleep. The stack has no free
-// grain in any order.
-// (Poured beds fall asleep in AGrainDroppedOnASleepingBed..., which does not need every
-// grain asleep by a given time.)
-Pour stack(std::size_t layers) {
-  Pour b;
+// A bed at rest without a pour: `layers` layers of `side` x `side` touching grains, a
+// simple cubic lattice in a box that it fills wall to wall, compressing under its own
+// weight. A pour realises its random packing differently with every change of summation
+// order (the cell numbering, the blocks of the threads), and some realisations leave a
+// grain rolling free on the floor, or spinning about the normal of its only contacts, for
+// seconds (2 of 8 jitter seeds of pour(400) past 1 s in one cell numbering;
+// docs/PERFORMANCE.md, "The cells numbered up the bed"): the law has no rolling or twisting
+// resistance, and such a grain is not asleep. The stack has no free grain in any order.
+// (A poured bed falls asleep in AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact,
+// which does not need every grain asleep by a given time.)
+Pour stack(std::size_t layers, int side = 10) {
   LatticeSpec lattice;
-  lattice.hi = {0.06, 0.3, 0.06};
+  lattice.hi = {side * 6e-3, 0.3, side * 6e-3};
   lattice.spacing = 6e-3;
-  lattice.count = 100 * layers;
+  lattice.count = static_cast<std::size_t>(side * side) * layers;
   lattice.fill = LatticeFill::kBottomUp;
-  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
-  b.params.walls.lo = {0, 0, 0};
-  b.params.walls.hi = lattice.hi;
-  b.params.dt = default_time_step(b.params, b.particles);
-  b.params.sleep.enabled = true;
-  return b;
+  return on_lattice(lattice);
 }
 
 // Advances in chunks of `chunk` steps until every particle but `awake` sleeps; returns the
@@ -292,16 +289,7 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   // Then half the columns are lifted by 2 weights for 10 ms and dropped: they wake, fly,
   // fall back onto each other and the sleeping half, and fall asleep again, at the same
   // steps on any thread count.
-  Pour b;
-  LatticeSpec lattice;
-  lattice.hi = {0.144, 0.3, 0.144};
-  lattice.spacing = 6e-3;
-  lattice.count = 2304;
-  lattice.fill = LatticeFill::kBottomUp;
-  for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
-  b.params.walls.hi = lattice.hi;
-  b.params.dt = default_time_step(b.params, b.particles);
-  b.params.sleep.enabled = true;
+  Pour b = stack(4, 24);
   const Tick ms = static_cast<Tick>(std::round(1e-3 / b.params.dt));
   const int saved = omp_get_max_threads();
   auto run = [&](int threads) {
