@@ -376,7 +376,7 @@ Scene read(SceneReader& r) {
 
   s.run.duration = r.number({"run.duration", std::nullopt, 0.0, 1e6, true, "s", "simulated time"});
   s.run.step_timeout = r.number({"run.step_timeout", 120.0, 0.0, 1e5, true, "s",
-                                 "upper bound of the wait for a service's answer: each answer's deadline is max(3 s, 10 x that service's longest step so far), this until it has answered one step"});
+                                 "upper bound of the wait for a service's answer: each answer's deadline is max(3.5 s (the link's heartbeat bound and 0.5 s), 10 x that service's longest step so far), this until it has answered one step"});
   s.run.connect_timeout = r.number({"run.connect_timeout", 30.0, 0.0, 1e5, true, "s",
                                     "longest wait for the services to connect"});
   s.run.checkpoint_interval = r.number(
