@@ -12,3 +12,7 @@ target_link_libraries(cgc_window PRIVATE dem_core cgc_core cgc_warnings)
 cgc_add_bench(bench_omp_sync
   SOURCES omp_sync.cpp
   LIBS OpenMP::OpenMP_CXX)
+# How long a poured bed takes to fall asleep over jitter seeds (docs/PERFORMANCE.md, "The
+# cells numbered up the bed": why the Sleep tests start from a stack).
+add_executable(pour_settle pour_settle.cpp)
+target_link_libraries(pour_settle PRIVATE dem_core cgc_core cgc_warnings)

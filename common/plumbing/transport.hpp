@@ -95,6 +95,9 @@ struct LinkOptions {
   /// the 880 MB DemSetup of 10^7 grains (about 5 s over ipc here). Scenes whose messages
   /// stay within 64 MiB (600,000 grains) keep 2.5 s; 10^7 grains get 21 s.
   Millis effective_heartbeat_timeout() const;
+  /// Within how long a lost peer (gone, stopped, cut off) is dropped: heartbeat_interval +
+  /// effective_heartbeat_timeout() (the next ping, then its unanswered timeout).
+  Millis loss_bound() const { return heartbeat_interval + effective_heartbeat_timeout(); }
 };
 
 /// Counts the bytes and time spent moving messages (for summary.json).

@@ -32,7 +32,7 @@ double since(Clock::time_point t0) {
 /// The deadline of an answer (docs/PROTOCOL.md, Deadlines): kDeadlineFactor times the
 /// longest step the service has taken so far, at least the floor, at most
 /// run.step_timeout; run.step_timeout until it has answered one step. The floor is the
-/// link's heartbeat bound (interval + timeout: 3 s by default) and kDeadlineMargin, so that
+/// link's heartbeat bound (LinkOptions::loss_bound: 3 s by default) and kDeadlineMargin, so that
 /// a peer lost with its link (a cut cable, a vanished host) is reported as lost by its
 /// heartbeats, never first as a late answer; the deadline is for a peer that answers
 /// heartbeats and not its Advance.
@@ -97,10 +97,7 @@ struct Links::Impl {
       : options(link_options(max_message_bytes, keys_dir)),
         socket(endpoint, options),
         step_timeout(timeout),
-        deadline_floor(std::chrono::duration<double>(options.heartbeat_interval +
-                                                     options.effective_heartbeat_timeout())
-                           .count() +
-                       kDeadlineMargin) {}
+        deadline_floor(std::chrono::duration<double>(options.loss_bound()).count() + kDeadlineMargin) {}
 
   static plumbing::LinkOptions link_options(std::int64_t max_message_bytes, const std::string& keys_dir) {
     plumbing::LinkOptions o;

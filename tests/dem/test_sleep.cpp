@@ -28,14 +28,14 @@ std::size_t count_asleep(const Solver& s) {
 }
 
 // A bed of 6 mm grains (PAPER.md Table 1) and its solver's parameters.
-struct Pour {
+struct Bed {
   Params params;
   std::vector<Particle> particles;
 };
 
 // The grains on the points of `lattice`, in the box of its region, with sleeping on.
-Pour on_lattice(const LatticeSpec& lattice) {
-  Pour b;
+Bed on_lattice(const LatticeSpec& lattice) {
+  Bed b;
   for (const Vec3& x : lattice_positions(lattice)) b.particles.push_back(particle(x));
   b.params.walls.lo = lattice.lo;
   b.params.walls.hi = lattice.hi;
@@ -45,7 +45,7 @@ Pour on_lattice(const LatticeSpec& lattice) {
 }
 
 // `count` grains poured bottom-up into a box of `width` x `depth` (5 x 5 cm by default).
-Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
+Bed pour(std::size_t count, double width = 0.05, double depth = 0.0) {
   LatticeSpec lattice;
   lattice.hi = {width, 0.3, depth > 0.0 ? depth : width};
   lattice.spacing = 6.3e-3;
@@ -61,15 +61,16 @@ Pour pour(std::size_t count, double width = 0.05, double depth = 0.0) {
 // weight. A pour realises its random packing differently with every change of summation
 // order (the cell numbering, the blocks of the threads), and some realisations leave a
 // grain rolling free on the floor, or spinning about the normal of its only contacts, for
-// seconds (2 of 8 jitter seeds of pour(400) past 1 s in one cell numbering;
-// docs/PERFORMANCE.md, "The cells numbered up the bed"): the law has no rolling or twisting
-// resistance, and such a grain is not asleep. The stack has no free grain in any order.
+// seconds (2 of 8 jitter seeds of pour(400) past 1 s in one cell numbering:
+// bench/dem/pour_settle, docs/PERFORMANCE.md, "The cells numbered up the bed"): the law
+// has no rolling or twisting resistance, and such a grain is not asleep. The stack has no free grain in any order.
 // (A poured bed falls asleep in AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact,
 // which does not need every grain asleep by a given time.)
-Pour stack(std::size_t layers, int side = 10) {
+Bed stack(std::size_t layers, int side = 10) {
+  const double d = 2.0 * test::kRadius;
   LatticeSpec lattice;
-  lattice.hi = {side * 6e-3, 0.3, side * 6e-3};
-  lattice.spacing = 6e-3;
+  lattice.hi = {side * d, 0.3, side * d};
+  lattice.spacing = d;
   lattice.count = static_cast<std::size_t>(side * side) * layers;
   lattice.fill = LatticeFill::kBottomUp;
   return on_lattice(lattice);
@@ -122,7 +123,7 @@ void expect_diagnostics_recount(const Solver& s) {
 }
 
 TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
-  const Pour b = stack(4);
+  const Bed b = stack(4);
   ASSERT_EQ(b.particles.size(), 400u);
   Solver s(b.params, b.particles);
   // The stack compresses and falls asleep in 26.6 ms (measured, in either cell numbering);
@@ -166,7 +167,7 @@ TEST(Sleep, SettledBedFallsAsleepAndHoldsItsForcesBitForBit) {
 }
 
 TEST(Sleep, AnUpwardForceAboveTheWeightWakesTheBedAtOnce) {
-  const Pour b = stack(4);
+  const Bed b = stack(4);
   Solver s(b.params, b.particles);
   ASSERT_LT(until_asleep(s, 100, static_cast<Tick>(0.1 / b.params.dt)),
             static_cast<Tick>(0.1 / b.params.dt));
@@ -238,7 +239,7 @@ TEST(Sleep, ADroppedGrainWakesTheGrainItHitsAndNoOthers) {
 TEST(Sleep, NothingAsleepChangesNothing) {
   // With thresholds no particle can meet, the bookkeeping runs and never fires: results
   // are bit-identical to the solver without sleeping.
-  Pour b = pour(400);
+  Bed b = pour(400);
   Params off = b.params;
   off.sleep.enabled = false;
   b.params.sleep.speed = 0.0;
@@ -289,7 +290,7 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
   // Then half the columns are lifted by 2 weights for 10 ms and dropped: they wake, fly,
   // fall back onto each other and the sleeping half, and fall asleep again, at the same
   // steps on any thread count.
-  Pour b = stack(4, 24);
+  Bed b = stack(4, 24);
   const Tick ms = static_cast<Tick>(std::round(1e-3 / b.params.dt));
   const int saved = omp_get_max_threads();
   auto run = [&](int threads) {
@@ -301,7 +302,7 @@ TEST(Sleep, OneAndTwoThreadsGiveBitIdenticalResults) {
     const std::vector<Vec3> x = s.positions();
     const std::vector<double> m = s.masses();
     for (std::size_t i = 0; i < n; ++i)
-      if (x[i].x < 0.072) lift[i] = {0.0, 2.0 * m[i] * kG, 0.0};
+      if (x[i].x < 0.5 * b.params.walls.hi.x) lift[i] = {0.0, 2.0 * m[i] * kG, 0.0};
     s.set_external_forces(lift);
     s.advance(10 * ms);
     s.set_external_forces(none);
@@ -347,7 +348,7 @@ TEST(Sleep, AGrainDroppedOnASleepingBedWakesOnlyTheGrainsNearItsImpact) {
   // weight (1/8 of a bed grain's) and the drag's push (0.1 of its own).
   // The same run without the landing (the small grain held where it was) is the control:
   // the landing is what the two runs differ by, whatever the rattlers do meanwhile.
-  Pour b = pour(340, 0.18, 0.036);
+  Bed b = pour(340, 0.18, 0.036);
   const double v0 = 1e-2, rd = 1.5e-3;  // [m/s], [m]
   const std::size_t n = b.particles.size(), drop = n;
   b.particles.push_back(particle({0.09, 0.025, 0.018}, {}, rd));
